@@ -64,6 +64,11 @@ class InterfaceQuasiNewton:
         self.V, self.W = [], []
         self.r_prev = None
         self.xt_prev = None
+        if self.old:      # previous steps' columns, stacked once per step
+            self._old_v = np.column_stack([v for V, _ in self.old for v in V])
+            self._old_w = np.column_stack([w for _, W in self.old for w in W])
+        else:
+            self._old_v = self._old_w = None
 
     def update(self, x: np.ndarray, x_tilde: np.ndarray) -> np.ndarray:
         r = x_tilde - x
@@ -71,12 +76,14 @@ class InterfaceQuasiNewton:
             self.V.insert(0, r - self.r_prev)
             self.W.insert(0, x_tilde - self.xt_prev)
         self.r_prev, self.xt_prev = r, x_tilde
-        cols_v = self.V + [v for V, _ in self.old for v in V]
-        cols_w = self.W + [w for _, W in self.old for w in W]
-        if not cols_v:
+        parts_v = ([np.column_stack(self.V)] if self.V else []) + \
+            ([self._old_v] if self._old_v is not None else [])
+        if not parts_v:
             return x + self.omega0 * r
-        V = np.column_stack(cols_v)
-        W = np.column_stack(cols_w)
+        parts_w = ([np.column_stack(self.W)] if self.W else []) + \
+            ([self._old_w] if self._old_w is not None else [])
+        V = np.hstack(parts_v) if len(parts_v) > 1 else parts_v[0]
+        W = np.hstack(parts_w) if len(parts_w) > 1 else parts_w[0]
         c, *_ = np.linalg.lstsq(V, -r, rcond=self.rcond)
         return x_tilde + W @ c
 

@@ -25,6 +25,6 @@ MIRROR = np.array([[1.0, 1.0, 1.0], [-1.0, -1.0, 1.0]])
 def root_moments(model, state: BeamState) -> np.ndarray:
     """(torsion, OOP, IP) root moments [N m] of the (right, left) wings, shape (2, 3)
     (one row for a single-wing model)."""
-    g = gauss_section_loads(model.beam, state)
-    out = np.array([g[e, :, 3:].mean(axis=0) for e in model.root_elements])
+    g = gauss_section_loads(model.beam, state, model.root_elements)
+    out = g[:, :, 3:].mean(axis=1)
     return out * MIRROR[: len(out)]

@@ -13,6 +13,8 @@ Everything is in the frame of the given positions (G in flight, A in trim).
 
 from __future__ import annotations
 
+import weakref
+from dataclasses import dataclass
 from typing import Mapping
 
 import numpy as np
@@ -20,7 +22,51 @@ import numpy as np
 from gustenv.aero import Lattice, Surface
 from gustenv.aero.control import apply_controls, deflect_grids
 
-__all__ = ["place_lattice", "control_signs"]
+__all__ = ["place_lattice", "lattice_grids", "control_signs"]
+
+
+@dataclass(frozen=True, eq=False)
+class _Plan:
+    """Every lattice vertex of a model as (station, chord offset), stacked over surfaces."""
+
+    station_nodes: np.ndarray      # (S,) beam node of each spanwise station
+    chord_dirs: np.ndarray         # (S, 3) reference LE -> TE direction per station
+    vertex_station: np.ndarray     # (V,) station of each vertex, surface-major, chord-major
+    vertex_offset: np.ndarray      # (V, 1) signed distance from the beam along the chord [m]
+    slices: tuple                  # per surface: (name, slice into V, (M+1, N+1, 3))
+
+
+_PLANS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
+
+
+def _plan(model) -> _Plan:
+    plan = _PLANS.get(model)
+    if plan is None:
+        nodes, dirs, vst, off, slices = [], [], [], [], []
+        s0 = v0 = 0
+        for s in model.surfaces:
+            ns = s.nodes.size
+            xi = (np.arange(s.m + 1) / s.m - s.elastic_axis) * s.chord          # (M+1,)
+            vst.append(np.broadcast_to(s0 + np.arange(ns), (s.m + 1, ns)).ravel())
+            off.append(np.repeat(xi, ns))
+            nodes.append(s.nodes)
+            dirs.append(np.broadcast_to(s.chord_direction, (ns, 3)))
+            nv = (s.m + 1) * ns
+            slices.append((s.name, slice(v0, v0 + nv), (s.m + 1, ns, 3)))
+            s0, v0 = s0 + ns, v0 + nv
+        plan = _Plan(np.concatenate(nodes), np.concatenate(dirs), np.concatenate(vst),
+                     np.concatenate(off)[:, None], tuple(slices))
+        _PLANS[model] = plan
+    return plan
+
+
+def _cross(a, b):
+    """Row-wise a x b for (n, 3) arrays (cheaper than np.cross at these sizes)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
 
 
 def place_lattice(model, pos, rotmats, vel=None, omega=None,
@@ -39,20 +85,31 @@ def place_lattice(model, pos, rotmats, vel=None, omega=None,
     deflections : mapping control name -> delta [rad] or (delta, rate [rad/s])
         Aircraft convention (trailing edge down positive; rudder trailing edge to +y_A).
     """
-    grids = {}
-    for s in model.surfaces:
-        n = s.nodes
-        d = np.einsum("nij,nj->ni", rotmats[n], s.chord_direction)          # (N+1, 3)
-        xi = (np.arange(s.m + 1) / s.m - s.elastic_axis) * s.chord            # (M+1,)
-        arm = xi[:, None, None] * d[None]                                     # (M+1, N+1, 3)
-        verts = pos[n][None] + arm
-        v = np.zeros((n.size, 3)) if vel is None else vel[n]
-        w = np.zeros((n.size, 3)) if omega is None else omega[n]
-        grids[s.name] = (verts, v[None] + np.cross(w[None], arm))
+    grids = lattice_grids(model, pos, rotmats, vel, omega)
     if deflections:
         deflect_grids(grids, [flap for _, flap in model.controls],
                       _uvlm_deflections(model, deflections))
     return Lattice([Surface(name, p, v) for name, (p, v) in grids.items()])
+
+
+def lattice_grids(model, pos, rotmats, vel=None, omega=None) -> dict:
+    """Undeflected vertex and velocity grids, surface name -> ((M+1, N+1, 3), (M+1, N+1, 3)),
+    of ``model`` on a beam state (arguments as :func:`place_lattice`); one vectorised pass
+    over all surfaces."""
+    plan = _plan(model)
+    n = plan.station_nodes
+    d = np.einsum("nij,nj->ni", rotmats[n], plan.chord_dirs)                   # (S, 3)
+    arm = plan.vertex_offset * d[plan.vertex_station]                          # (V, 3)
+    vnode = n[plan.vertex_station]
+    verts = pos[vnode] + arm
+    if vel is None and omega is None:
+        vels = np.zeros_like(verts)
+    else:
+        vels = np.zeros_like(verts) if vel is None else vel[vnode]
+        if omega is not None:
+            vels = vels + _cross(omega[vnode], arm)
+    return {name: (verts[sl].reshape(shape), vels[sl].reshape(shape))
+            for name, sl, shape in plan.slices}
 
 
 def _uvlm_deflections(model, deflections):

@@ -37,20 +37,26 @@ def gauss_points(beam: Beam, state: BeamState) -> np.ndarray:
     return out
 
 
-def gauss_section_loads(beam: Beam, state: BeamState) -> np.ndarray:
+def gauss_section_loads(beam: Beam, state: BeamState, elements=None) -> np.ndarray:
     """Section loads ``[N_x, N_y, N_z, M_x, M_y, M_z]`` in B at the stiffness Gauss points.
+
+    Parameters
+    ----------
+    elements : sequence of int, optional
+        Only these elements (default all), in this order.
 
     Returns
     -------
-    (n_elem, 2, 6) array [N, N m].
+    (n_elem, 2, 6) array [N, N m] (n_elem = len(elements) if given).
     """
-    out = np.zeros((beam.n_elements, 2, 6))
-    for e in range(beam.n_elements):
+    idx = range(beam.n_elements) if elements is None else [int(e) for e in elements]
+    out = np.zeros((len(idx), 2, 6))
+    for k, e in enumerate(idx):
         nodes = beam.elements[e]
         raw = K.raw_strains(state.pos[nodes].astype(complex), state.quat[nodes].astype(complex),
                             beam._q0[e], beam._jk[e]).real
         eps = raw - beam._eps0[e]
-        out[e] = eps @ beam.stiffness[e].T
+        out[k] = eps @ beam.stiffness[e].T
     return out
 
 
