@@ -18,13 +18,17 @@ absolute coordinates. With ``free=False`` the beam's clamped nodes follow a pres
 of A (:class:`FrameMotion`, default: at rest).
 
 The integrator owns no time loop: call :meth:`NewmarkIntegrator.step` once per time step with
-the loads at the new time.
+the loads at the new time. For strongly coupled FSI, where the loads depend on the structure's
+state at the new time, the step can instead be opened, corrected once per FSI iteration and
+committed (:meth:`~NewmarkIntegrator.begin_step`, :meth:`~NewmarkIntegrator.iterate`,
+:meth:`~NewmarkIntegrator.commit`): each FSI iteration is then a single (modified) Newton
+correction of the structure, so the two converge together.
 """
 
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.sparse.linalg import splu
@@ -78,6 +82,21 @@ class FrameMotion:
         return (pos, np.tile(q, (nn, 1)), vel, acc, np.tile(w, (nn, 1)), np.tile(al, (nn, 1)))
 
 
+@dataclass(eq=False)
+class _OpenStep:
+    """Book-keeping of a step opened by :meth:`NewmarkIntegrator.begin_step`."""
+
+    base: BeamState              # state at t
+    motion: FrameMotion          # prescribed motion of A at t + dt (clamped beams)
+    ps: tuple | None             # prescribed node states at t + dt
+    inc: np.ndarray | None = None    # current iterate of the increment, (n_nodes * 6,)
+    trial: BeamState | None = None   # state at t + dt of ``inc``
+    loads: Loads | None = None       # loads of the last iterate
+    fscale: float = 0.0              # norm of the external loads of the first iterate
+    history: list = field(default_factory=list)   # residual norms at each correction
+    last_correction: float | None = None
+
+
 def initial_state(beam: Beam, motion: FrameMotion | None = None,
                   deformed: BeamState | None = None) -> BeamState:
     """Initial dynamic state in G: the beam (undeformed, or ``deformed`` given in A) moving
@@ -125,6 +144,12 @@ class NewmarkIntegrator:
         Modified Newton: keep the factorised consistent tangent across iterations and steps,
         refreshing it when the residual falls by less than 4x per iteration (default True);
         False for full Newton every iteration.
+    tangent_max_age : int
+        :meth:`iterate` with ``tangent="auto"``: refactorise the tangent at the first correction
+        of a step once it is this many committed steps old (default 20).
+    tangent_contraction : float
+        :meth:`iterate` with ``tangent="auto"``: refactorise when a correction is larger than
+        this fraction of the previous one of the same step (default 0.5).
     max_substeps : int
         If Newton fails, the step is retried as two half steps (loads interpolated linearly
         in time), recursively up to this depth (2**depth substeps); ``self.substeps`` counts
@@ -136,7 +161,8 @@ class NewmarkIntegrator:
                  loads: Loads | None = None, *, free: bool = False, damping: float = 0.005,
                  reference_node: int | None = None, tol: float = 1e-9, max_iter: int = 25,
                  motion: FrameMotion | None = None, reuse_tangent: bool = True,
-                 max_substeps: int = 3):
+                 max_substeps: int = 3, tangent_max_age: int = 20,
+                 tangent_contraction: float = 0.5):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt = {dt}; must be > 0")
         if not (0.0 <= damping <= 0.5):
@@ -151,6 +177,13 @@ class NewmarkIntegrator:
         self.tol, self.max_iter = tol, max_iter
         self.reuse_tangent = bool(reuse_tangent)
         self._tangent: dict = {}
+        if int(tangent_max_age) < 1:
+            raise ValueError(f"tangent_max_age = {tangent_max_age}; must be >= 1")
+        if not (0.0 < tangent_contraction < 1.0):
+            raise ValueError(f"tangent_contraction = {tangent_contraction}; valid range (0, 1)")
+        self.tangent_max_age = int(tangent_max_age)
+        self.tangent_contraction = float(tangent_contraction)
+        self._open: _OpenStep | None = None
         if int(max_substeps) < 0:
             raise ValueError(f"max_substeps = {max_substeps}; must be >= 0")
         self.max_substep_depth = int(max_substeps)
@@ -228,6 +261,7 @@ class NewmarkIntegrator:
         -------
         BeamState at ``t + dt`` (also stored in ``self.state``).
         """
+        self._check_closed("step()")
         moved = motion is not None
         if moved:
             if self.free:
@@ -260,7 +294,8 @@ class NewmarkIntegrator:
 
     def restore(self, cp: dict) -> None:
         """Return to a :meth:`checkpoint` (including the factorised tangent then in use, so a
-        redone step is bit-identical)."""
+        redone step is bit-identical). An open step (:meth:`begin_step`) is abandoned."""
+        self._open = None
         self.state = cp["state"]
         self._produced = cp["state"]
         self.iterations = list(cp["iterations"])
@@ -269,6 +304,177 @@ class NewmarkIntegrator:
         self.motion = cp["motion"]
         self.substeps = cp["substeps"]
         self._tangent = {k: dict(v) for k, v in cp["tangent"].items()}
+
+    # ------------------------------------------------------------------ FSI stepping
+    def _check_closed(self, what: str) -> None:
+        if self._open is not None:
+            raise RuntimeError(f"{what} while a step is open (begin_step): commit() or "
+                               "abandon() it first")
+
+    def begin_step(self, motion: FrameMotion | None = None) -> None:
+        """Open step n+1 (from ``self.state`` to ``t + dt``) for :meth:`iterate`.
+
+        Parameters
+        ----------
+        motion : FrameMotion, optional
+            Prescribed motion of frame A at ``t + dt`` (clamped beams only; default: the last
+            one given). It becomes ``self.motion`` at :meth:`commit`.
+
+        Raises ``RuntimeError`` if a step is open already, ``ValueError`` for a motion given
+        to a free beam.
+        """
+        self._check_closed("begin_step()")
+        if motion is not None and self.free:
+            raise ValueError("a prescribed FrameMotion is meaningless for a free beam")
+        mo = motion if motion is not None else self.motion
+        ps = None if self.free else self._prescribed(mo)
+        self._open = _OpenStep(self.state, mo, ps)
+
+    def iterate(self, loads: Loads | None = None, *,
+                tangent: str = "auto") -> tuple[BeamState, dict]:
+        """One Newton correction of the open step's increment with ``loads`` at ``t + dt``.
+
+        The first call of a step starts from the predictor of :meth:`step` (the better of
+        constant acceleration and constant velocity), later calls from the previous iterate.
+        The loads may change from call to call (FSI iterations); with constant loads the
+        iterates converge to the state :meth:`step` gives.
+
+        Parameters
+        ----------
+        loads : Loads, optional
+            External loads at ``t + dt``.
+        tangent : {"auto", "refresh", "reuse"}
+            Factorised tangent to correct with. ``"auto"``: keep the last one (across
+            corrections and steps) and refactorise it at the current iterate when there is
+            none, when it is ``tangent_max_age`` committed steps old (checked at the first
+            correction of a step), or when the correction it gives is larger than
+            ``tangent_contraction`` times the previous correction of this step (the correction
+            is then recomputed with the fresh tangent). ``"refresh"``: refactorise now.
+            ``"reuse"``: keep the last one (refactorise only if there is none).
+
+        Returns
+        -------
+        trial : BeamState
+            The state at ``t + dt`` of the corrected increment.
+        info : dict
+            ``residual``: relative residual norm before this correction (free DOFs, divided
+            by the larger of the first residual of the step and the external loads' norm --
+            the measure :meth:`step` converges to ``tol``); ``residual_abs`` the norm itself
+            [N, N m]; ``correction``: 2-norm of the change of the increment (m and rad
+            mixed); ``increment``: 2-norm of the corrected increment; ``refreshed``: whether
+            the tangent was refactorised; ``iteration``: 1 for the first correction of the
+            step; ``converged``: ``residual <= tol`` (the previous trial already met the
+            tolerance of :meth:`step`).
+
+        Raises
+        ------
+        RuntimeError
+            No open step (call :meth:`begin_step`), or bad ``tangent``.
+        ConvergenceError
+            Non-finite residual, or a singular tangent (residual history attached).
+        """
+        o = self._open
+        if o is None:
+            raise RuntimeError("iterate() needs an open step: call begin_step() first")
+        if tangent not in ("auto", "refresh", "reuse"):
+            raise ValueError(f"tangent = {tangent!r}; valid: 'auto', 'refresh', 'reuse'")
+        lo = (loads or Loads()).resolved(self.beam)
+        st, dt, asm = o.base, self.dt, self.asm
+        mode = K.STIFF | K.INERTIA | K.EXTERNAL | K.DYNAMIC
+        cache = self._tangent.setdefault(dt, {})
+        first = o.inc is None
+        refresh = (tangent == "refresh" or "lu" not in cache or
+                   (tangent == "auto" and first and
+                    cache.get("age", 0) >= self.tangent_max_age))
+        if first:
+            self._warm_ok = False
+            r_ext, _ = asm.evaluate(st, np.zeros(6 * self.beam.n_nodes), lo, K.EXTERNAL, dt,
+                                    self.beta, self.gamma, o.ps, want_jac=False)
+            o.fscale = float(np.linalg.norm(r_ext[asm.free]))
+            inc, r = self._predictor(st, lo, dt, o.ps, mode)
+            if refresh:
+                self._factorise(o, inc, lo, cache)
+        else:
+            inc = o.inc
+            if refresh:
+                r = self._factorise(o, inc, lo, cache)
+            else:
+                r, _ = asm.evaluate(st, inc, lo, mode, dt, self.beta, self.gamma, o.ps,
+                                    want_jac=False)
+        rf = r[asm.free]
+        nr = float(np.linalg.norm(rf))
+        o.history.append(nr)
+        if not np.isfinite(nr):
+            raise ConvergenceError("beam Newmark (iterate)", o.history,
+                                   step=self.step_count + 1, tolerance=self.tol)
+        scale = max(o.history[0], o.fscale)
+        delta = cache["lu"].solve(-rf)
+        dn = float(np.linalg.norm(delta))
+        if (tangent == "auto" and not refresh and len(o.history) > 2 and
+                dn > self.tangent_contraction * o.last_correction):
+            # the stale tangent no longer contracts: refactorise at this iterate
+            self._factorise(o, inc, lo, cache)
+            refresh = True
+            delta = cache["lu"].solve(-rf)
+            dn = float(np.linalg.norm(delta))
+        rot = asm.free_dofs % 6 >= 3
+        big = np.abs(delta[rot]).max() if rot.any() else 0.0
+        if big > 0.5:  # as in newton(): at most 0.5 rad per node and correction
+            delta = delta * (0.5 / big)
+            dn *= 0.5 / big
+        inc = inc.copy()
+        inc[asm.free_dofs] += delta
+        o.inc, o.loads, o.last_correction = inc, lo, dn
+        o.trial = self._state_from_increment(st, inc, dt, o.ps)
+        rel = nr / scale if scale > 0 else 0.0
+        info = {"residual": rel, "residual_abs": nr, "correction": dn,
+                "increment": float(np.linalg.norm(inc)), "refreshed": refresh,
+                "iteration": len(o.history), "converged": rel <= self.tol}
+        return o.trial, info
+
+    def _factorise(self, o: _OpenStep, inc: np.ndarray, lo: Loads, cache: dict) -> np.ndarray:
+        """Refactorise the tangent at ``inc`` into ``cache``; returns the residual there."""
+        try:
+            r, lu = self.asm.evaluate(o.base, inc, lo, K.STIFF | K.INERTIA | K.EXTERNAL |
+                                      K.DYNAMIC, self.dt, self.beta, self.gamma, o.ps,
+                                      want_jac="lu")
+        except RuntimeError:  # singular tangent
+            cache.pop("lu", None)
+            raise ConvergenceError("beam Newmark (iterate: singular tangent)", o.history,
+                                   step=self.step_count + 1, tolerance=self.tol) from None
+        cache["lu"], cache["kmax"], cache["age"] = lu, lu.kmax, 0
+        return r
+
+    def commit(self) -> BeamState:
+        """Accept the last :meth:`iterate` trial as the state at ``t + dt``; returns it (also
+        ``self.state``). ``self.iterations`` records the number of corrections. Raises
+        ``RuntimeError`` without an open step or before the first :meth:`iterate`."""
+        o = self._open
+        if o is None:
+            raise RuntimeError("commit() needs an open step: call begin_step() first")
+        if o.trial is None:
+            raise RuntimeError("commit() before any iterate(): the open step has no trial state")
+        self.state = o.trial
+        self.motion = o.motion
+        self._last_loads = o.loads
+        self._produced = self.state
+        self._warm = (o.base, self.dt, o.inc.copy())
+        self.iterations.append(len(o.history))
+        self.step_count += 1
+        cache = self._tangent.get(self.dt)
+        if cache is not None and "lu" in cache:
+            cache["age"] = cache.get("age", 0) + 1
+        self._open = None
+        return self.state
+
+    def abandon(self) -> None:
+        """Drop the open step (if any); the state stays at ``t``."""
+        self._open = None
+
+    @property
+    def step_open(self) -> bool:
+        """Whether a step is open (:meth:`begin_step` without :meth:`commit`/:meth:`abandon`)."""
+        return self._open is not None
 
     def _advance(self, st: BeamState, lo0: Loads, lo1: Loads, dt: float, ps, depth: int):
         """Newmark step of size dt; on non-convergence, two half steps (linearly interpolated
@@ -332,6 +538,13 @@ class NewmarkIntegrator:
                               max_iter=self.max_iter, step=self.step_count + 1,
                               solver="beam Newmark", inc0=inc0, tangent_cache=cache, r0=r0)
         self._warm = (st, dt, inc.copy())
+        return self._state_from_increment(st, inc, dt, ps), len(hist) - 1
+
+    def _state_from_increment(self, st: BeamState, inc: np.ndarray, dt: float,
+                              ps) -> BeamState:
+        """The state at ``st.time + dt`` that the Newmark relations give for increment ``inc``
+        (prescribed nodes as ``ps``)."""
+        be, ga = self.beta, self.gamma
         inc = inc.reshape(-1, 6)
         pos, quat = updated_state(st, inc, self.asm.presc, ps)
         c1 = 1.0 / (be * dt * dt)
@@ -345,7 +558,7 @@ class NewmarkIntegrator:
             vel[pr], acc[pr] = ps[2][pr], ps[3][pr]
             omega[pr] = np.einsum("nji,nj->ni", rt, ps[4][pr])
             alpha[pr] = np.einsum("nji,nj->ni", rt, ps[5][pr])
-        return BeamState(pos, quat, vel, acc, omega, alpha, st.time + dt), len(hist) - 1
+        return BeamState(pos, quat, vel, acc, omega, alpha, st.time + dt)
 
     def frame_A(self) -> dict:
         """Frame A now: ``pos`` (G) [m], ``quat`` (A in G), ``vel_A`` [m/s] and ``omega_A``
