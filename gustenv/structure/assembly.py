@@ -16,6 +16,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 from scipy.sparse.linalg import splu
 
 from gustenv.structure import _kernels as K
+from gustenv.structure._treelu import TreeLU, TreePattern
 from gustenv.structure.beam import Beam
 from gustenv.structure.rotations import crv_from_quat, rotmat
 
@@ -171,6 +172,7 @@ class Assembler:
         self._indptr = np.searchsorted(colk, np.arange(self.n_free + 1)).astype(np.int32)
         self._nnz = ukey.size
         self._setup_banded(rows, cols, gmap)
+        self._tree = TreePattern.build(b.elements, self.presc) if self.n_free else None
         self.nflag = (b._lm > 0) | np.any(b._lj != 0, axis=(1, 2))
         z3 = np.zeros((nn, 3))
         q = np.zeros((nn, 4))
@@ -227,7 +229,8 @@ class Assembler:
         gravity, distributed and follower loads. ``prescribed_state`` is the tuple
         ``(pos, quat, vel, acc, omega_spatial, alpha_spatial)`` (n_nodes rows) used for the
         prescribed nodes; default: the reference state at rest. ``want_jac="lu"`` returns the
-        factorised tangent instead of the sparse matrix (:class:`BandedLU` when the reordered
+        factorised tangent instead of the sparse matrix (:class:`~gustenv.structure._treelu.
+        TreeLU` when the elements form a tree, else :class:`BandedLU` when the reordered
         half-bandwidth is <= 48, else :class:`SparseLU`).
         """
         b = self.beam
@@ -245,6 +248,10 @@ class Assembler:
             mode, float(dt), float(beta), float(gamma), want_jac)
         r -= loads.dead.ravel()
         if want_jac == "lu":
+            # fill-free block LU when the elements form a tree (all aircraft here): 0.06 ms
+            # for the HALE, against 0.58 ms LAPACK banded (half-bandwidth 41)
+            if self._tree is not None:
+                return r, TreeLU(self._tree, jel, jnode)
             # LAPACK banded LU for narrow bands (chains and small trees of beams): the flexible
             # HALE (390 DOFs, half-bandwidth 41) factorises in 0.66 ms banded vs 2.4 ms
             # SuperLU; at the benchmark T-tail's 53 the two are about even
