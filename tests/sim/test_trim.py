@@ -19,9 +19,9 @@ def test_sharpy_hale_trim(sharpy_trim):
 
 def test_sharpy_hale_trimmed_shape_and_root_loads(sharpy_trim):
     """benchmarks.md item 18: trimmed tip rise 3.87 m, root OOP -1722 N m and torsion +2.9 N m
-    (3 %; torsion is ~0.2 % of OOP, so 1 N m) at the root element. The in-plane moment is
-    checked for sign and order only: SHARPy reports +492 N m, we get ~+93 N m (see the
-    closing note of the aircraft issue)."""
+    (3 %; torsion is ~0.2 % of OOP, so 1 N m) at the root element. The frame-independent
+    in-plane moment is ~+93 N m; SHARPy's +492 is its frame-dependent reporting formula
+    (tested in test_sharpy_reported_root_loads)."""
     t = sharpy_trim
     assert t.tip_rise() == pytest.approx(3.87, rel=0.03)
     right, left = t.root_loads()
@@ -29,6 +29,19 @@ def test_sharpy_hale_trimmed_shape_and_root_loads(sharpy_trim):
     assert right[0] == pytest.approx(2.9, abs=1.0)
     assert right[2] > 0
     np.testing.assert_allclose(left, right, rtol=1e-6, atol=1e-6)  # symmetric, mirrored
+
+
+def test_sharpy_reported_root_loads(sharpy_trim):
+    """benchmarks.md item 18 with SHARPy's own reporting formula (xbeam cbeam3_kmat_loads at
+    the root element's centre, total rotation vectors in SHARPy's A frame): IP +492 N m and
+    OOP -1722 N m within 3 %, torsion +2.9 within 1 N m."""
+    from gustenv.sim.loads import sharpy_element_loads
+
+    t = sharpy_trim
+    m = sharpy_element_loads(t.model, t.state, t.model.root_elements[0])[3:]
+    assert m[2] == pytest.approx(492.0, rel=0.03)
+    assert m[1] == pytest.approx(-1722.0, rel=0.03)
+    assert m[0] == pytest.approx(2.9, abs=1.0)
 
 
 def test_trim_is_an_equilibrium_of_the_free_aircraft(sharpy_trim):
