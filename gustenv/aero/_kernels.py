@@ -431,3 +431,155 @@ def _near(r1x, r1y, r1z, r2x, r2y, r2z, core):
     ey = r1y - u * dy
     ez = r1z - u * dz
     return ex * ex + ey * ey + ez * ez <= core * core
+
+
+@njit(**_OPTS)
+def grid_velocity_gradient(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4,
+                           out, out_grad):
+    """Velocity and its gradient induced by vortex-lattice grids (layout and core as
+    :func:`grid_induced_velocity`).
+
+    For a segment with ``v = k(p) (r1 × r2)``, ``r1 = p − a``, ``r2 = p − b``, the gradient is
+    ``∂v_i/∂p_j = (r1 × r2)_i ∂k/∂p_j + k ε_ijl (b − a)... `` written out in the code: the
+    cross product changes as ``(r1 − r2) × dp`` and ``∂k/∂p`` is a combination of r1 and r2
+    (no extra division per segment: one reciprocal per vertex). Inside the core both are zero.
+
+    Parameters
+    ----------
+    targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4
+        As :func:`grid_induced_velocity`.
+    out : (nt, 3) float64
+        Velocity [m/s], added to in place.
+    out_grad : (nt, 3, 3) float64
+        ``out_grad[t, i, j] = ∂v_i/∂p_j`` [1/s], added to in place.
+    """
+    nt = targets.shape[0]
+    nv = verts.shape[1]
+    core2 = core * core
+    vx = verts[0]
+    vy = verts[1]
+    vz = verts[2]
+    rx = np.empty(nv)
+    ry = np.empty(nv)
+    rz = np.empty(nv)
+    rn = np.empty(nv)
+    ri = np.empty(nv)
+    nseg = nv - 1
+    for g in range(rows.shape[0]):
+        nseg += rows[g] * (cols[g] + 1)
+    sa = np.empty(nseg, dtype=np.int64)
+    sb = np.empty(nseg, dtype=np.int64)
+    sg = np.empty(nseg)
+    q = 0
+    for a in range(nv - 1):
+        if g_span[a] != 0.0:
+            sa[q] = a
+            sb[q] = a + 1
+            sg[q] = g_span[a]
+            q += 1
+    for g in range(rows.shape[0]):
+        st = cols[g] + 1
+        for a in range(vert_off[g], vert_off[g] + rows[g] * st):
+            if g_chord[a] != 0.0:
+                sa[q] = a
+                sb[q] = a + st
+                sg[q] = g_chord[a]
+                q += 1
+    for t in range(nt):
+        px = targets[t, 0]
+        py = targets[t, 1]
+        pz = targets[t, 2]
+        for v in range(nv):
+            ax = px - vx[v]
+            ay = py - vy[v]
+            az = pz - vz[v]
+            rx[v] = ax
+            ry[v] = ay
+            rz[v] = az
+            n = np.sqrt(ax * ax + ay * ay + az * az)
+            rn[v] = n
+            ri[v] = 1.0 / n
+        ux = 0.0
+        uy = 0.0
+        uz = 0.0
+        j00 = 0.0
+        j01 = 0.0
+        j02 = 0.0
+        j10 = 0.0
+        j11 = 0.0
+        j12 = 0.0
+        j20 = 0.0
+        j21 = 0.0
+        j22 = 0.0
+        for s in range(q):
+            a = sa[s]
+            b = sb[s]
+            r1x = rx[a]
+            r1y = ry[a]
+            r1z = rz[a]
+            r2x = rx[b]
+            r2y = ry[b]
+            r2z = rz[b]
+            n1 = rn[a]
+            n2 = rn[b]
+            i1 = ri[a]
+            i2 = ri[b]
+            cx = r1y * r2z - r1z * r2y
+            cy = r1z * r2x - r1x * r2z
+            cz = r1x * r2y - r1y * r2x
+            c2 = cx * cx + cy * cy + cz * cz
+            dx = r1x - r2x
+            dy = r1y - r2y
+            dz = r1z - r2z
+            l2 = dx * dx + dy * dy + dz * dz
+            ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
+            pp = n1 * n2
+            dd = pp + r1x * r2x + r1y * r2y + r1z * r2z
+            q0 = ok / (ok * pp * dd + (1.0 - ok))
+            nsum = n1 + n2
+            gam = sg[s] * _INV_4PI
+            k = gam * nsum * q0
+            # dk/dp = gam q0 (al1 r1 + al2 r2)
+            e = nsum * pp * q0
+            al1 = gam * q0 * (i1 - nsum * i1 * i1 - e * (n2 * i1 + 1.0))
+            al2 = gam * q0 * (i2 - nsum * i2 * i2 - e * (n1 * i2 + 1.0))
+            gx = al1 * r1x + al2 * r2x
+            gy = al1 * r1y + al2 * r2y
+            gz = al1 * r1z + al2 * r2z
+            if rc4 > 0.0:
+                sq = 1.0 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
+                f = c2 * sq
+                fp = 2.0 * k * rc4 * l2 * l2 * sq * sq * sq     # k df/dc2 * 2
+                # grad c2 / 2 = c × (r1 − r2)
+                hx = cy * dz - cz * dy
+                hy = cz * dx - cx * dz
+                hz = cx * dy - cy * dx
+                gx = f * gx + fp * hx
+                gy = f * gy + fp * hy
+                gz = f * gz + fp * hz
+                k *= f
+            ux += k * cx
+            uy += k * cy
+            uz += k * cz
+            # d(c)/dp · e_j = (r1 − r2) × e_j
+            j00 += cx * gx
+            j01 += cx * gy - k * dz
+            j02 += cx * gz + k * dy
+            j10 += cy * gx + k * dz
+            j11 += cy * gy
+            j12 += cy * gz - k * dx
+            j20 += cz * gx - k * dy
+            j21 += cz * gy + k * dx
+            j22 += cz * gz
+        out[t, 0] += ux
+        out[t, 1] += uy
+        out[t, 2] += uz
+        out_grad[t, 0, 0] += j00
+        out_grad[t, 0, 1] += j01
+        out_grad[t, 0, 2] += j02
+        out_grad[t, 1, 0] += j10
+        out_grad[t, 1, 1] += j11
+        out_grad[t, 1, 2] += j12
+        out_grad[t, 2, 0] += j20
+        out_grad[t, 2, 1] += j21
+        out_grad[t, 2, 2] += j22

@@ -67,12 +67,12 @@ def wake_strip_segments(lattice: Lattice, te_lines, ends):
 class BoundSystem:
     """Assembles and factors the AIC of a lattice, reusing it when the geometry repeats.
 
-    The AIC (normal-wash per unit ring circulation) and the bound velocity matrix are
-    invariant, respectively covariant, under rigid motion of the whole lattice. So when the
-    new lattice vertices are the cached ones moved rigidly — best-fit rotation R and
-    translation (Kabsch), largest residual at most ``reuse_tol`` — the LU is reused and the
-    bound velocities are rotated by R: a rigid aircraft translating and rotating in G is
-    factored once.
+    The AIC (normal-wash per unit ring circulation) is invariant under rigid motion of the
+    whole lattice. So when the new lattice vertices are the cached ones moved rigidly —
+    best-fit rotation R and translation (Kabsch), largest residual at most ``reuse_tol`` —
+    the LU is reused: a rigid aircraft translating and rotating in G is factored once. (The
+    velocities at the force points are summed directly over the bound segments once Γ is
+    known, so nothing else depends on the cached geometry.)
 
     Parameters
     ----------
@@ -92,8 +92,8 @@ class BoundSystem:
         self.rc4 = float(rc) ** 4
         self.reuse_tol = None if reuse_tol is None else float(reuse_tol)
         self._ref = None             # cached vertices, centred
+        self._ref_r = None           # their distances from the centroid
         self._lu = None
-        self._bvel = None
         self.assemblies = 0
 
     def _rigid_match(self, verts: np.ndarray):
@@ -102,39 +102,41 @@ class BoundSystem:
         if self.reuse_tol is None or ref is None or ref.shape != verts.shape:
             return None
         y = verts - verts.mean(axis=0)
+        extent = float(np.abs(ref).max())
+        tol = max(self.reuse_tol, 1e-12 * extent)
+        # necessary condition, O(n): a rigid motion keeps every distance from the centroid
+        if np.abs(np.sqrt(np.einsum("ij,ij->i", y, y)) - self._ref_r).max() > 2.0 * tol:
+            return None
         u, _, vt = np.linalg.svd(ref.T @ y)
         d = np.sign(np.linalg.det(vt.T @ u.T))
         rot = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
-        extent = float(np.abs(ref).max())
-        if np.abs(ref @ rot.T - y).max() <= max(self.reuse_tol, 1e-12 * extent):
+        if np.abs(ref @ rot.T - y).max() <= tol:
             return rot
         return None
 
     def factor(self, lattice: Lattice, strip=None):
-        """LU of the AIC of ``lattice`` and the bound-velocity matrix at the force points.
+        """LU of the AIC of ``lattice``.
 
         Parameters
         ----------
         lattice : Lattice
         strip : (te_lines, ends) or None
-            A steady wake folded into the AIC (then no velocity matrix is made and nothing
-            is cached).
+            A steady wake folded into the AIC (then nothing is cached).
 
         Returns
         -------
         lu : LU factorisation (scipy ``lu_factor``)
-        bvel : (nf * 3, nb) float64 or None
-            Velocity at the midpoints of the non-trailing bound segments (row ``3 f + c``,
-            component c) per unit ring circulation [1/m], in the frame of the cached geometry.
+        bvel : None
+            Kept for backward compatibility (the bound velocity matrix is no longer built).
         rot : (3, 3) float64
-            Rotation from that frame to the current one (velocities are ``rot @ v``).
+            Rotation from the cached geometry's frame to the current one.
         """
         g = lattice.geometry
-        verts = np.concatenate([s.vertices.reshape(-1, 3) for s in lattice.surfaces])
+        verts = g.ring_verts.T
         if strip is None:
             rot = self._rigid_match(verts)
             if rot is not None:
-                return self._lu, self._bvel, rot
+                return self._lu, None, rot
         nb = lattice.n_panels
         aic = np.empty((nb, nb))
         hit = _kernels.grid_ring_influence(g.colloc, g.normals, g.ring_verts, g.grid_off,
@@ -154,17 +156,11 @@ class BoundSystem:
             raise ValueError(f"the influence matrix is singular near {lattice.locate_panel(i)}:"
                              " overlapping or folded panels")
         if strip is not None:
-            self._ref, self._lu, self._bvel = None, None, None
+            self._ref, self._ref_r, self._lu = None, None, None
             return lu, None, np.eye(3)
-        force = ~g.trailing
-        mids = 0.5 * (g.seg_a[force] + g.seg_b[force])
-        bvel = np.empty((mids.shape[0], 3, nb))
-        _kernels.grid_ring_influence(mids, np.zeros_like(mids), g.ring_verts, g.grid_off,
-                                     g.grid_rows, g.grid_cols, g.offsets[:-1], self.core,
-                                     self.rc4, np.zeros((0, 0)), bvel)
-        self._ref = verts - verts.mean(axis=0)
-        self._lu, self._bvel = lu, bvel.reshape(-1, nb)
-        return lu, self._bvel, np.eye(3)
+        y = verts - verts.mean(axis=0)
+        self._ref, self._ref_r, self._lu = y, np.sqrt(np.einsum("ij,ij->i", y, y)), lu
+        return lu, None, np.eye(3)
 
     def _raise_crossing(self, lattice: Lattice, t: int):
         g = lattice.geometry

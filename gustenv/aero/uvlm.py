@@ -21,7 +21,9 @@ from gustenv.aero.background import Background, PointBlock
 from gustenv.aero.circulation import (BoundSystem, segment_gamma, velocity_from_segments,
                                       wake_strip_segments)
 from gustenv.aero.forces import AeroResult, compute_loads
+from gustenv.aero import _kernels
 from gustenv.aero.lattice import Lattice
+from gustenv.aero.nearfield import pack_extended, pack_near
 from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
 
 __all__ = ["UVLM"]
@@ -72,13 +74,20 @@ class UVLM:
         than this [m] (error ≤ tol × the far wake's velocity gradient). 0 (default) reuses
         only for unchanged points — exact; None never reuses. The first wake row, attached to
         the moving trailing edge, is always recomputed.
+    far_wake_gradient : bool
+        With ``wake_reuse_tol`` > 0: also compute the gradient of the far wake's velocity at
+        the targets when it is evaluated (the step's first solve), and let later solves of
+        the step use the first-order update ``v + ∇v · δx`` instead of the constant ``v``.
+        The error drops from ``|δx| |∇v|`` to ``|δx|² |∇∇v| / 2`` (a 1 cm move of the HALE
+        lattice: see ``tests/aero/test_reuse.py``); the evaluation costs ~1.6× the plain one.
+        False (default): constant reuse.
     """
 
     def __init__(self, lattice: Lattice, dt: float, *, rho: float = 1.225, background=None,
                  wake_rows: int | None = None, core_radius: float = 1e-6,
                  smooth_core: float = 0.0,
                  gamma_dot_order: int = 2, aic_reuse_tol: float | None = 0.0,
-                 wake_reuse_tol: float | None = 0.0):
+                 wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False):
         if not isinstance(lattice, Lattice):
             raise ValueError(f"lattice must be a gustenv.aero.Lattice; got {type(lattice)!r}")
         self.lattice = lattice
@@ -101,8 +110,9 @@ class UVLM:
         if wake_reuse_tol is not None and not (float(wake_reuse_tol) >= 0.0):
             raise ValueError(f"wake_reuse_tol must be >= 0 [m] or None; got {wake_reuse_tol!r}")
         self.wake_reuse_tol = wake_reuse_tol
+        self.far_wake_gradient = bool(far_wake_gradient)
         self._step_id = 0
-        self._far = None             # (step id, targets, far-wake velocity there)
+        self._far = None             # (step id, targets, far-wake velocity, gradient or None)
 
     # ------------------------------------------------------------------ helpers
     def _check_lattice(self, lattice):
@@ -154,29 +164,34 @@ class UVLM:
         blocks, force_seg = self._blocks(lattice)
         vb_c, vb_m = self.background.sample(blocks, t)
         mids = blocks[1].points
-        # wake induction at collocation points and force points, one kernel call per part
         nc = g.colloc.shape[0]
-        targets = np.concatenate([g.colloc, mids])
         if wake_segs is None:
-            v_w = velocity_from_grids(targets, wake_grids(self.wakes, "near"), self.core,
-                                      rc=self.rc)
-            v_w += self._far_wake_velocity(targets)
+            # unsteady: far wake (fixed within the step) at collocation and force points,
+            # first wake row at the collocation points; after the solve the bound rings and
+            # the first wake row together at the force points (one grid, shared vertices)
+            v_far = self._far_wake_velocity(np.concatenate([g.colloc, mids]))
+            v_c = v_far[:nc] + velocity_from_grids(g.colloc, pack_near(g, self.wakes),
+                                                    self.core, rc=self.rc)
         else:
-            v_w = velocity_from_segments(targets, *wake_segs, self.core, rc=self.rc)
-        rhs = -np.einsum("ij,ij->i", vb_c - g.colloc_vel + v_w[:nc], g.normals)
-        lu, bvel, rot = self.system.factor(lattice, strip)
+            v_far = None
+            v_c = velocity_from_segments(g.colloc, *wake_segs, self.core, rc=self.rc)
+        rhs = -np.einsum("ij,ij->i", vb_c - g.colloc_vel + v_c, g.normals)
+        lu = self.system.factor(lattice, strip)[0]
         gamma = self.system.solve(lu, rhs)
         if not np.isfinite(gamma).all():
             i = int(np.argmax(~np.isfinite(gamma)))
             raise ValueError(f"non-finite circulation at {lattice.locate_panel(i)}")
         # velocity at force points: background - body + wake + bound (+ steady strip)
-        v_mid = vb_m - g.seg_vel[force_seg] + v_w[nc:]
-        if bvel is not None:
-            v_mid += (bvel @ gamma).reshape(-1, 3) @ rot.T
+        v_mid = vb_m - g.seg_vel[force_seg]
+        if v_far is not None:
+            v_mid += v_far[nc:]
+            velocity_from_grids(mids, pack_extended(g, self.wakes, gamma), self.core,
+                                out=v_mid, rc=self.rc)
         else:
-            sg = segment_gamma(g.ring_p, g.ring_m, gamma)
-            velocity_from_segments(mids, g.seg_a, g.seg_b, sg, self.core, out=v_mid,
-                                   rc=self.rc)
+            velocity_from_segments(mids, *wake_segs, self.core, out=v_mid, rc=self.rc)
+            velocity_from_segments(mids, g.seg_a, g.seg_b,
+                                   segment_gamma(g.ring_p, g.ring_m, gamma), self.core,
+                                   out=v_mid, rc=self.rc)
         if strip is not None:
             sa, sb, rp, rm = wake_strip_segments(lattice, *strip)
             velocity_from_segments(mids, sa, sb, segment_gamma(rp, rm, gamma), self.core,
@@ -189,12 +204,24 @@ class UVLM:
     def _far_wake_velocity(self, targets):
         c = self._far
         tol = self.wake_reuse_tol
-        if (tol is not None and c is not None and c[0] == self._step_id
-                and c[1].shape == targets.shape and np.max(np.abs(c[1] - targets)) <= tol):
-            return c[2]
-        v = velocity_from_grids(targets, wake_grids(self.wakes, "far"), self.core,
-                                rc=self.rc)
-        self._far = (self._step_id, targets.copy(), v)
+        if tol is not None and c is not None and c[0] == self._step_id \
+                and c[1].shape == targets.shape:
+            d = targets - c[1]
+            if np.max(np.abs(d)) <= tol:
+                if c[3] is None:
+                    return c[2]
+                return c[2] + np.einsum("tij,tj->ti", c[3], d)
+        packed = wake_grids(self.wakes, "far")
+        v = np.zeros((targets.shape[0], 3))
+        grad = None
+        if self.far_wake_gradient and tol:
+            grad = np.zeros((targets.shape[0], 3, 3))
+            if packed[2].size and targets.shape[0]:
+                _kernels.grid_velocity_gradient(np.ascontiguousarray(targets), *packed,
+                                                self.core, self.rc ** 4, v, grad)
+        else:
+            velocity_from_grids(targets, packed, self.core, out=v, rc=self.rc)
+        self._far = (self._step_id, targets.copy(), v, grad)
         return v
 
     # ------------------------------------------------------------------ steady
