@@ -101,6 +101,12 @@ class Simulation:
         structure starts undeformed and the flow is ``wind``.
     pitch : float
         Pitch of the fixed frame A in clamped mode [rad] (the wing's angle of attack).
+    beam_iterations : {"single", "converged"}
+        Structural work per FSI iteration. ``"single"`` (default): one Newton correction of
+        the open Newmark step (:meth:`~gustenv.structure.NewmarkIntegrator.iterate`, factorised
+        tangent reused across iterations and steps), so structure and coupling converge
+        together. ``"converged"``: the beam step is redone from the step's start and solved
+        to its own Newton tolerance at every FSI iteration (the classic partitioned scheme).
     uvlm_options : dict, optional
         Extra keyword arguments of :class:`gustenv.aero.UVLM` (e.g. ``smooth_core``). By
         default ``wake_reuse_tol = 1e-3`` m: within a step's FSI iterations the far wake's
@@ -115,7 +121,7 @@ class Simulation:
                  max_fsi: int = 40, damping: float = 0.005, rate_limits: bool = True,
                  coupling: str = "iqn-ils", trim_result: TrimResult | None = None,
                  clamped: bool = False, pitch: float = 0.0, uvlm_options: dict | None = None,
-                 fsi_criterion: str = "state"):
+                 fsi_criterion: str = "state", beam_iterations: str = "single"):
         if isinstance(model, str):
             model = build_model(model)
         if not isinstance(model, CoupledModel):
@@ -125,7 +131,7 @@ class Simulation:
             position=position, heading=heading, wake_panels=wake_panels, fsi_tol=fsi_tol,
             relaxation=relaxation, max_fsi=max_fsi, damping=damping, rate_limits=rate_limits,
             coupling=coupling, clamped=clamped, pitch=pitch, uvlm_options=uvlm_options,
-            fsi_criterion=fsi_criterion)
+            fsi_criterion=fsi_criterion, beam_iterations=beam_iterations)
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be > 0 s; got {dt}")
         if not 0 < relaxation <= 1:
@@ -133,6 +139,10 @@ class Simulation:
         if fsi_criterion not in ("state", "loads"):
             raise ValueError(f"fsi_criterion must be 'state' or 'loads'; got {fsi_criterion!r}")
         self.fsi_criterion = fsi_criterion
+        if beam_iterations not in ("single", "converged"):
+            raise ValueError(f"beam_iterations must be 'single' or 'converged'; got "
+                             f"{beam_iterations!r}")
+        self.beam_iterations = beam_iterations
         if int(wake_panels) != wake_panels or wake_panels < 1:
             raise ValueError(f"wake_panels must be an integer >= 1; got {wake_panels}")
         self.model = model
@@ -301,32 +311,45 @@ class Simulation:
         new_controls, rates = self._apply_command(controls)
         t_new = self.t + self.dt
         self.uvlm.advance(t_new)
-        checkpoint = self.integrator.checkpoint()
+        integ = self.integrator
+        checkpoint = integ.checkpoint()
+        single = self.beam_iterations == "single"
+        if single:
+            integ.begin_step()
         loads = self._predict_loads()
         acc = self.accelerator
         acc.start_step()
         history = []
         previous = None
-        for k in range(self.max_fsi):
-            if k:
-                self.integrator.restore(checkpoint)
-            trial = self.integrator.step(self._loads(loads), warm_start=k > 0)
-            aero = self.uvlm.solve(self._lattice(trial, new_controls, rates))
-            new = self._nodal_loads(aero, trial)
-            if self.fsi_criterion == "loads":
-                scale = max(np.linalg.norm(new), self._load_floor)
-                history.append(float(np.linalg.norm(new - loads) / scale))
+        try:
+            for k in range(self.max_fsi):
+                if single:
+                    trial, _ = integ.iterate(self._loads(loads), tangent="refresh")
+                else:
+                    if k:
+                        integ.restore(checkpoint)
+                    trial = integ.step(self._loads(loads), warm_start=k > 0)
+                aero = self.uvlm.solve(self._lattice(trial, new_controls, rates))
+                new = self._nodal_loads(aero, trial)
+                if self.fsi_criterion == "loads":
+                    scale = max(np.linalg.norm(new), self._load_floor)
+                    history.append(float(np.linalg.norm(new - loads) / scale))
+                else:
+                    history.append(self._state_change(previous, trial))
+                    previous = trial
+                if history[-1] < self.fsi_tol:
+                    loads = new
+                    break
+                loads = acc.update(loads.ravel(), new.ravel()).reshape(new.shape)
             else:
-                history.append(self._state_change(previous, trial))
-                previous = trial
-            if history[-1] < self.fsi_tol:
-                loads = new
-                break
-            loads = acc.update(loads.ravel(), new.ravel()).reshape(new.shape)
-        else:
-            self.integrator.restore(checkpoint)
-            raise ConvergenceError("FSI coupling", history, step=checkpoint["step_count"] + 1,
-                                   tolerance=self.fsi_tol)
+                raise ConvergenceError("FSI coupling", history,
+                                       step=checkpoint["step_count"] + 1,
+                                       tolerance=self.fsi_tol)
+        except BaseException:
+            integ.restore(checkpoint)      # also abandons an open step
+            raise
+        if single:
+            integ.commit()
         acc.end_step()
         self.fsi_residuals = history
         self._previous_loads = self._aero_loads

@@ -28,7 +28,9 @@ def test_trimmed_aircraft_stays_trimmed_in_still_air(sharpy_trim):
 def test_free_fall_through_the_coupled_path(sharpy_trim):
     """benchmarks.md item 8 through the full coupled step: with the air made ~1e-12 as dense
     the aircraft's linear momentum changes only by gravity, p(t) = p0 - M g t z (M = 78.25 kg),
-    to 1e-6 of the weight impulse, and the FSI converges at once (thrust switched off)."""
+    to 1e-6 of the weight impulse, and the FSI converges at once (thrust switched off): in
+    two iterations with the beam converged every iteration, in three with one Newton
+    correction per iteration (the default), as the structure's own Newton needs."""
     sim = Simulation(sharpy_trim.model, trim_result=sharpy_trim, rho=1.225e-12)
     beam = sim.model.beam
     sim.step({"thrust": 0.0})  # Newmark averages the loads of a step: start once thrust is off
@@ -38,7 +40,7 @@ def test_free_fall_through_the_coupled_path(sharpy_trim):
     p = linear_momentum(beam, sim.state)
     impulse = 78.25 * 9.81 * (sim.t - t0)
     np.testing.assert_allclose(p - p0, [0.0, 0.0, -impulse], atol=1e-6 * impulse)
-    assert max(sim.fsi_history) <= 2
+    assert max(sim.fsi_history) <= 3
 
 
 def test_bad_controls(sharpy_trim):
@@ -107,3 +109,23 @@ def test_trim_method_restarts_from_the_trimmed_state(sharpy_trim):
     fast = sim.trim(airspeed=12.0)
     assert fast.alpha < sharpy_trim.alpha
     assert sim.flight_state()["airspeed"] == pytest.approx(12.0, abs=1e-9)
+
+
+def test_single_newton_correction_per_fsi_iteration_matches_the_converged_beam(sharpy_trim):
+    """The default FSI scheme (one structural Newton correction per FSI iteration) solves the
+    same discrete equations as the classic one (beam converged every FSI iteration): through
+    1.5 s of regular-case von Kármán turbulence the root moments agree to 1e-3 of the root
+    OOP moment (both stop at SHARPy's 1e-4 state tolerance, so they differ at that level)."""
+    from gustenv.wind import von_karman
+
+    wind = von_karman("regular", seed=3, duration=20.0)
+    runs = {}
+    for mode in ("single", "converged"):
+        sim = Simulation(sharpy_trim.model, wind=wind, trim_result=sharpy_trim,
+                         beam_iterations=mode)
+        runs[mode] = np.array([sim.step().root_loads for _ in range(60)])
+    oop = abs(runs["converged"][0, 0, 1])
+    assert np.ptp(runs["converged"][:, 0, 1]) > 20.0          # the turbulence does load it
+    np.testing.assert_allclose(runs["single"], runs["converged"], atol=1e-3 * oop)
+    with pytest.raises(ValueError, match="beam_iterations"):
+        Simulation(sharpy_trim.model, trim_result=sharpy_trim, beam_iterations="newton")
