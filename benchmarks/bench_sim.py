@@ -63,6 +63,7 @@ def main():
 
     timer = Timer()
     sim.integrator.step = timer.wrap("structure (Newmark steps)", sim.integrator.step)
+    sim.integrator.iterate = timer.wrap("structure (Newton corrections)", sim.integrator.iterate)
     sim.uvlm.solve = timer.wrap("aerodynamics (UVLM solves)", sim.uvlm.solve)
     sim.uvlm.advance = timer.wrap("wake convection (incl. wind at wake)", sim.uvlm.advance)
     sim._lattice = timer.wrap("lattice placement + controls", sim._lattice)
