@@ -25,7 +25,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["induced_velocity", "normalwash_matrix", "grid_induced_velocity", "grid_ring_influence"]
+__all__ = ["induced_velocity", "normalwash_matrix", "grid_induced_velocity", "grid_velocity",
+           "grid_ring_influence", "grid_normalwash", "grid_velocity_gradient"]
 
 _INV_4PI = 1.0 / (4.0 * np.pi)
 
@@ -583,3 +584,174 @@ def grid_velocity_gradient(targets, verts, vert_off, rows, cols, g_span, g_chord
         out_grad[t, 2, 0] += j20
         out_grad[t, 2, 1] += j21
         out_grad[t, 2, 2] += j22
+
+
+@njit(**_OPTS)
+def _grid_lengths(verts, vert_off, rows, cols):
+    """Squared lengths (nv,) of the spanwise (a → a+1) and chordwise (a → a+cols+1) segments
+    of packed grids, indexed by the start vertex (0 where there is no such segment)."""
+    nv = verts.shape[1]
+    ls = np.zeros(nv)
+    lc = np.zeros(nv)
+    for a in range(nv - 1):
+        dx = verts[0, a + 1] - verts[0, a]
+        dy = verts[1, a + 1] - verts[1, a]
+        dz = verts[2, a + 1] - verts[2, a]
+        ls[a] = dx * dx + dy * dy + dz * dz
+    for g in range(rows.shape[0]):
+        st = cols[g] + 1
+        for a in range(vert_off[g], vert_off[g] + rows[g] * st):
+            b = a + st
+            dx = verts[0, b] - verts[0, a]
+            dy = verts[1, b] - verts[1, a]
+            dz = verts[2, b] - verts[2, a]
+            lc[a] = dx * dx + dy * dy + dz * dz
+    return ls, lc
+
+
+@njit(inline="always", **_OPTS)
+def _pair_l(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, l2, core, core2, rc4):
+    """:func:`_pair` with the segment's squared length ``l2`` given (a per-segment constant)."""
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
+    nn = n1 * n2
+    den = nn * (nn + r1x * r2x + r1y * r2y + r1z * r2z)
+    k = ok * _INV_4PI * (n1 + n2) / (ok * den + (1.0 - ok))
+    if rc4 > 0.0:
+        k *= c2 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
+    return k, cx, cy, cz
+
+
+@njit(**_OPTS)
+def grid_velocity(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out):
+    """:func:`grid_induced_velocity` with the segment lengths computed once per call rather
+    than once per target and segment (same arguments, same result to round-off)."""
+    nt = targets.shape[0]
+    nv = verts.shape[1]
+    core2 = core * core
+    vx = verts[0]
+    vy = verts[1]
+    vz = verts[2]
+    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
+    rx = np.empty(nv)
+    ry = np.empty(nv)
+    rz = np.empty(nv)
+    rn = np.empty(nv)
+    for t in range(nt):
+        px = targets[t, 0]
+        py = targets[t, 1]
+        pz = targets[t, 2]
+        for v in range(nv):
+            ax = px - vx[v]
+            ay = py - vy[v]
+            az = pz - vz[v]
+            rx[v] = ax
+            ry[v] = ay
+            rz[v] = az
+            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
+        ux = 0.0
+        uy = 0.0
+        uz = 0.0
+        for a in range(nv - 1):
+            k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1],
+                                    rz[a + 1], rn[a + 1], ls[a], core, core2, rc4)
+            k *= g_span[a]
+            ux += k * cx
+            uy += k * cy
+            uz += k * cz
+        for g in range(rows.shape[0]):
+            st = cols[g] + 1
+            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
+                b = a + st
+                k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
+                                        lc[a], core, core2, rc4)
+                k *= g_chord[a]
+                ux += k * cx
+                uy += k * cy
+                uz += k * cz
+        out[t, 0] += ux
+        out[t, 1] += uy
+        out[t, 2] += uz
+
+
+@njit(**_OPTS)
+def grid_normalwash(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4, out):
+    """AIC of unit-circulation rings laid out as grids (normal velocity only).
+
+    The normal-only counterpart of :func:`grid_ring_influence` (same layout, same result to
+    round-off): per target each segment's normal-wash is computed once and every ring
+    gathers its four sides. ``out`` (nt, nr) [1/m] is overwritten.
+
+    Returns
+    -------
+    hit : int
+        Index of the first target lying within ``core`` of a segment between its ends
+        (crossing or coincident surfaces), −1 if none.
+    """
+    nt = targets.shape[0]
+    nv = verts.shape[1]
+    core2 = core * core
+    vx = verts[0]
+    vy = verts[1]
+    vz = verts[2]
+    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
+    rx = np.empty(nv)
+    ry = np.empty(nv)
+    rz = np.empty(nv)
+    rn = np.empty(nv)
+    ws = np.zeros(nv)
+    wc = np.zeros(nv)
+    hit = -1
+    for t in range(nt):
+        px = targets[t, 0]
+        py = targets[t, 1]
+        pz = targets[t, 2]
+        nx = normals[t, 0]
+        ny = normals[t, 1]
+        nz = normals[t, 2]
+        for v in range(nv):
+            ax = px - vx[v]
+            ay = py - vy[v]
+            az = pz - vz[v]
+            rx[v] = ax
+            ry[v] = ay
+            rz[v] = az
+            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
+        zero = 0.0
+        for a in range(nv - 1):
+            k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1],
+                                    rz[a + 1], rn[a + 1], ls[a], core, core2, rc4)
+            ws[a] = k * (cx * nx + cy * ny + cz * nz)
+            zero += (k == 0.0) * 1.0
+        for g in range(rows.shape[0]):
+            st = cols[g] + 1
+            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
+                b = a + st
+                k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
+                                        lc[a], core, core2, rc4)
+                wc[a] = k * (cx * nx + cy * ny + cz * nz)
+                zero += (k == 0.0) * 1.0
+        for g in range(rows.shape[0]):
+            st = cols[g] + 1
+            for i in range(rows[g]):
+                a0 = vert_off[g] + i * st
+                r0 = ring_off[g] + i * cols[g]
+                for j in range(cols[g]):
+                    a = a0 + j
+                    out[t, r0 + j] = ws[a] - ws[a + st] + wc[a + 1] - wc[a]
+        if zero > 0.0 and hit < 0:
+            for g in range(rows.shape[0]):
+                st = cols[g] + 1
+                for i in range(rows[g] + 1):
+                    for j in range(cols[g] + 1):
+                        a = vert_off[g] + i * st + j
+                        if j < cols[g] and _near(rx[a], ry[a], rz[a], rx[a + 1], ry[a + 1],
+                                                 rz[a + 1], core):
+                            hit = t
+                        if i < rows[g] and _near(rx[a], ry[a], rz[a], rx[a + st], ry[a + st],
+                                                 rz[a + st], core):
+                            hit = t
+    return hit

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
+from scipy.linalg.lapack import dgetrs as _getrs
 
 from gustenv.aero import _kernels
 from gustenv.aero.lattice import Lattice, grid_segments
@@ -139,9 +140,9 @@ class BoundSystem:
                 return self._lu, None, rot
         nb = lattice.n_panels
         aic = np.empty((nb, nb))
-        hit = _kernels.grid_ring_influence(g.colloc, g.normals, g.ring_verts, g.grid_off,
-                                           g.grid_rows, g.grid_cols, g.offsets[:-1], self.core,
-                                           self.rc4, aic, np.zeros((0, 3, 0)))
+        hit = _kernels.grid_normalwash(g.colloc, g.normals, g.ring_verts, g.grid_off,
+                                       g.grid_rows, g.grid_cols, g.offsets[:-1], self.core,
+                                       self.rc4, aic)
         if hit >= 0:
             self._raise_crossing(lattice, int(hit))
         if strip is not None:
@@ -178,4 +179,7 @@ class BoundSystem:
     @staticmethod
     def solve(lu, rhs: np.ndarray) -> np.ndarray:
         """Γ (nb,) for the right-hand side (nb,)."""
-        return lu_solve(lu, rhs, check_finite=False)
+        x, info = _getrs(lu[0], lu[1], rhs)
+        if info != 0:
+            return lu_solve(lu, rhs, check_finite=False)
+        return x

@@ -27,7 +27,8 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from gustenv.aero.lattice import Lattice, Surface
+from gustenv.aero import _geometry
+from gustenv.aero.lattice import Lattice, Surface, cross
 
 __all__ = ["ControlSurface", "apply_controls", "deflect_grids", "MAX_DEFLECTION"]
 
@@ -84,7 +85,7 @@ class ControlSurface:
 def _rotate(v, axis, angle):
     """Rodrigues rotation of vectors v (..., 3) about unit axes (..., 3) by angle [rad]."""
     c, s = np.cos(angle), np.sin(angle)
-    return (v * c + np.cross(axis, v) * s
+    return (v * c + cross(np.broadcast_to(axis, v.shape), v) * s
             + axis * np.sum(axis * v, axis=-1, keepdims=True) * (1 - c))
 
 
@@ -156,9 +157,9 @@ def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[ControlSurface]
         if ctl.up is not None:
             up = np.asarray(ctl.up, dtype=np.float64)
             i_panel, jp = min(h, s.m - 1), min(j0, s.n - 1)
-            normal = np.cross(P[i_panel + 1, jp + 1] - P[i_panel, jp],
-                              P[i_panel, jp + 1] - P[i_panel + 1, jp])
-            normal = normal / np.linalg.norm(normal)
+            normal = cross(P[i_panel + 1, jp + 1] - P[i_panel, jp],
+                           P[i_panel, jp + 1] - P[i_panel + 1, jp])
+            normal = normal / np.sqrt(normal @ normal)
             along = float(normal @ up) if up.shape == (3,) else 0.0
             if up.shape != (3,) or not np.isfinite(up).all() or abs(along) < 1e-9:
                 raise ValueError(f"control {cname!r}: up must be a finite 3-vector not "
@@ -168,22 +169,30 @@ def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[ControlSurface]
                 delta, rate = -delta, -rate
         if delta == 0.0 and rate == 0.0:
             continue
-        rows = slice(0 if ctl.all_moving else h + 1, s.m + 1)
+        r0 = 0 if ctl.all_moving else h + 1
         mask = moved.setdefault(s.name, np.zeros((s.m + 1, s.n + 1), dtype=bool))
-        if mask[rows, j0:j1 + 1].any():
+        if mask[r0:, j0:j1 + 1].any():
             raise ValueError(f"control {cname!r} overlaps another deflected control on "
                              f"surface {s.name!r}")
-        mask[rows, j0:j1 + 1] = True
-        H = P[h, j0:j1 + 1].copy()                          # (nc, 3) hinge vertices
-        VH = V[h, j0:j1 + 1].copy()
-        full = P[h].copy()
-        cols = np.arange(j0, j1 + 1)
-        lo, hi = np.maximum(cols - 1, 0), np.minimum(cols + 1, s.n)
-        tang = full[hi] - full[lo]
-        axis = tang / np.linalg.norm(tang, axis=1)[:, None]
-        rel = P[rows, j0:j1 + 1] - H[None]
-        new_rel = _rotate(rel, axis[None], delta)
-        P[rows, j0:j1 + 1] = H[None] + new_rel
-        V[rows, j0:j1 + 1] = (VH[None] + _rotate(V[rows, j0:j1 + 1] - VH[None], axis[None],
-                                                 delta)
-                              + rate * np.cross(axis[None], new_rel))
+        mask[r0:, j0:j1 + 1] = True
+        if (P.dtype == np.float64 and V.dtype == np.float64 and P.flags.c_contiguous
+                and V.flags.c_contiguous):
+            _geometry.deflect(P, V, h, r0, j0, j1, delta, rate)
+        else:
+            deflect_reference(P, V, h, r0, j0, j1, delta, rate)
+
+
+def deflect_reference(P, V, h, r0, j0, j1, delta, rate):
+    """NumPy version of :func:`gustenv.aero._geometry.deflect` (same arguments), for arrays
+    the kernel does not take and for the tests."""
+    n = P.shape[1] - 1
+    H = P[h, j0:j1 + 1].copy()                          # (nc, 3) hinge vertices
+    VH = V[h, j0:j1 + 1].copy()
+    cols = np.arange(j0, j1 + 1)
+    lo, hi = np.maximum(cols - 1, 0), np.minimum(cols + 1, n)
+    tang = P[h, hi] - P[h, lo]
+    axis = (tang / np.linalg.norm(tang, axis=1)[:, None])[None]
+    new_rel = _rotate(P[r0:, j0:j1 + 1] - H[None], axis, delta)
+    P[r0:, j0:j1 + 1] = H[None] + new_rel
+    V[r0:, j0:j1 + 1] = (VH[None] + _rotate(V[r0:, j0:j1 + 1] - VH[None], axis, delta)
+                         + rate * cross(np.broadcast_to(axis, new_rel.shape), new_rel))

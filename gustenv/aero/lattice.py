@@ -24,6 +24,8 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from gustenv.aero import _geometry
+
 __all__ = ["Surface", "Lattice", "LatticeGeometry", "grid_segments", "cross"]
 
 #: Smallest panel area relative to the squared lattice extent before a panel is degenerate.
@@ -104,11 +106,12 @@ def _as_grid(name: str, what: str, arr, shape=None) -> np.ndarray:
     if shape is not None and a.shape != shape:
         raise ValueError(f"surface {name!r}: {what} shape {a.shape} does not match the "
                          f"vertices {shape}")
-    bad = ~np.isfinite(a).all(axis=2)
-    if bad.any():
-        i, j = np.argwhere(bad)[0]
-        raise ValueError(f"surface {name!r}: {what} of vertex (row {i}, column {j}) is not "
-                         f"finite: {a[i, j].tolist()}")
+    if not np.isfinite(a.sum()):              # cheap test first; locate only on failure
+        bad = ~np.isfinite(a).all(axis=2)
+        if bad.any():
+            i, j = np.argwhere(bad)[0]
+            raise ValueError(f"surface {name!r}: {what} of vertex (row {i}, column {j}) is "
+                             f"not finite: {a[i, j].tolist()}")
     a.setflags(write=False)
     return a
 
@@ -163,28 +166,16 @@ class Surface:
 
     def _check_panels(self):
         P = self.vertices
-        flat = P.reshape(-1, 3)
-        extent = float((flat.max(axis=0) - flat.min(axis=0)).max())
+        k, area, edge, extent = _geometry.check_panels(P, _AREA_RTOL)
         if extent == 0.0:
             raise ValueError(f"surface {self.name!r}: all vertices coincide at "
                              f"{P[0, 0].tolist()}")
-        d1 = P[1:, 1:] - P[:-1, :-1]
-        d2 = P[:-1, 1:] - P[1:, :-1]
-        area = 0.5 * _norm(cross(d1, d2))
-        e_span = _norm(P[:, 1:] - P[:, :-1])
-        e_chord = _norm(P[1:] - P[:-1])
-        tol = _AREA_RTOL * extent
-        short = ((e_span[:-1] <= tol) | (e_span[1:] <= tol)
-                 | (e_chord[:, :-1] <= tol) | (e_chord[:, 1:] <= tol))
-        small = area <= _AREA_RTOL * extent**2
-        bad = short | small
-        if bad.any():
-            i, j = np.argwhere(bad)[0]
+        if k >= 0:
+            i, j = divmod(int(k), self.n)
             raise ValueError(
                 f"surface {self.name!r}: panel (row {i}, column {j}) is degenerate "
-                f"(area {area[i, j]:.3e} m², shortest edge "
-                f"{min(e_span[i, j], e_span[i + 1, j], e_chord[i, j], e_chord[i, j + 1]):.3e} m; "
-                f"need area > {_AREA_RTOL * extent**2:.1e} m² and edges > {tol:.1e} m)")
+                f"(area {area:.3e} m², shortest edge {edge:.3e} m; need area > "
+                f"{_AREA_RTOL * extent**2:.1e} m² and edges > {_AREA_RTOL * extent:.1e} m)")
 
     @classmethod
     def from_le_te(cls, name: str, leading_edge, trailing_edge, m: int,
@@ -313,6 +304,8 @@ class LatticeGeometry:
         All ring-vertex grids packed coordinate-major for the grid kernels.
     grid_off, grid_rows, grid_cols : (n_surf,) int64
         Packed layout: first vertex, rings per column (M) and per row (N) of each surface.
+    seg_off : (n_surf+1,) int64
+        Segment index ranges of the surfaces (segments are stored surface by surface).
     """
 
     offsets: np.ndarray
@@ -338,6 +331,13 @@ class LatticeGeometry:
     grid_off: np.ndarray = None
     grid_rows: np.ndarray = None
     grid_cols: np.ndarray = None
+    seg_off: np.ndarray = None
+
+
+@lru_cache(maxsize=32)
+def _topology(shapes: tuple) -> dict:
+    """Segment bookkeeping of a lattice with surface sizes ``shapes`` (cached)."""
+    return _geometry.segment_topology(shapes)
 
 
 def _ring_grid(P: np.ndarray) -> np.ndarray:
@@ -436,58 +436,31 @@ class Lattice:
         return self._geometry
 
     def _build_geometry(self) -> LatticeGeometry:
+        top = _topology(self.shapes)
+        P = np.concatenate([s.vertices.reshape(-1, 3) for s in self.surfaces])
+        V = np.concatenate([s.velocities.reshape(-1, 3) for s in self.surfaces])
+        nb = self.n_panels
+        R = np.empty_like(P)
+        RV = np.empty_like(P)
+        colloc, cvel, normals, cent = (np.empty((nb, 3)) for _ in range(4))
+        area = np.empty(nb)
+        _geometry.ring_geometry(P, V, top["vert_off"], top["rows"], top["cols"],
+                                self.offsets[:-1], R, RV, colloc, cvel, normals, area, cent)
+        ia, ib = top["ia"], top["ib"]
         rings, ring_vel = [], []
-        colloc, normals, cvel, cent, area = [], [], [], [], []
-        sa, sb, sv, rp, rm, tr, ss, sr, sc, ssp, te = ([] for _ in range(11))
         for k, s in enumerate(self.surfaces):
-            P, V = s.vertices, s.velocities
-            m, n = s.m, s.n
-            off = int(self.offsets[k])
-            R = _ring_grid(P)
-            RV = _ring_grid(V)
-            rings.append(R)
-            ring_vel.append(RV)
-            # collocation at 3/4 chord, mid-span of each panel
-            f = 0.75
-            C = 0.5 * ((1 - f) * (P[:-1, :-1] + P[:-1, 1:]) + f * (P[1:, :-1] + P[1:, 1:]))
-            CV = 0.5 * ((1 - f) * (V[:-1, :-1] + V[:-1, 1:]) + f * (V[1:, :-1] + V[1:, 1:]))
-            nrm = cross(P[1:, 1:] - P[:-1, :-1], P[:-1, 1:] - P[1:, :-1])
-            ar = 0.5 * _norm(nrm)
-            nrm = nrm / (2.0 * ar[..., None])
-            colloc.append(C.reshape(-1, 3))
-            cvel.append(CV.reshape(-1, 3))
-            normals.append(nrm.reshape(-1, 3))
-            area.append(ar.reshape(-1))
-            cent.append((0.25 * (R[:-1, :-1] + R[:-1, 1:] + R[1:, 1:] + R[1:, :-1])
-                         ).reshape(-1, 3))
-            ia, ib, p_, m_, sp, rw, cl = grid_segments(m, n)
-            Rf = R.reshape(-1, 3)
-            RVf = RV.reshape(-1, 3)
-            sa.append(Rf[ia])
-            sb.append(Rf[ib])
-            sv.append(0.5 * (RVf[ia] + RVf[ib]))
-            rp.append(np.where(p_ >= 0, p_ + off, -1))
-            rm.append(np.where(m_ >= 0, m_ + off, -1))
-            tr.append(sp & (rw == m))
-            ss.append(np.full(ia.shape, k, dtype=np.int64))
-            sr.append(rw)
-            sc.append(cl)
-            ssp.append(sp)
-            te.append(off + (m - 1) * n + np.arange(n, dtype=np.int64))
-        cat = np.concatenate
+            o, shp = int(top["vert_off"][k]), s.vertices.shape
+            rings.append(R[o:o + shp[0] * shp[1]].reshape(shp))
+            ring_vel.append(RV[o:o + shp[0] * shp[1]].reshape(shp))
         return LatticeGeometry(
             offsets=self.offsets, rings=rings, ring_vel=ring_vel,
-            colloc=np.ascontiguousarray(cat(colloc)), normals=np.ascontiguousarray(cat(normals)),
-            colloc_vel=cat(cvel), centroid=cat(cent), area=cat(area),
-            seg_a=np.ascontiguousarray(cat(sa)), seg_b=np.ascontiguousarray(cat(sb)),
-            seg_vel=cat(sv), ring_p=cat(rp), ring_m=cat(rm), trailing=cat(tr),
-            seg_surface=cat(ss), seg_row=cat(sr), seg_col=cat(sc), seg_spanwise=cat(ssp),
-            te_rings=te,
-            ring_verts=np.ascontiguousarray(cat([R.reshape(-1, 3) for R in rings]).T),
-            grid_off=np.cumsum([0] + [R.shape[0] * R.shape[1] for R in rings[:-1]]
-                               ).astype(np.int64),
-            grid_rows=np.array([s.m for s in self.surfaces], dtype=np.int64),
-            grid_cols=np.array([s.n for s in self.surfaces], dtype=np.int64))
+            colloc=colloc, normals=normals, colloc_vel=cvel, centroid=cent, area=area,
+            seg_a=R[ia], seg_b=R[ib], seg_vel=0.5 * (RV[ia] + RV[ib]),
+            ring_p=top["rp"], ring_m=top["rm"], trailing=top["tr"],
+            seg_surface=top["ss"], seg_row=top["sr"], seg_col=top["sc"],
+            seg_spanwise=top["sp"], te_rings=top["te"],
+            ring_verts=np.ascontiguousarray(R.T), grid_off=top["vert_off"],
+            grid_rows=top["rows"], grid_cols=top["cols"], seg_off=top["seg_off"])
 
     def locate_panel(self, index: int) -> str:
         """'surface 'name' panel (row i, column j)' for a global panel index."""

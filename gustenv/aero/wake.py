@@ -132,7 +132,7 @@ def _net(w: "Wake"):
 
 
 def wake_grids(wakes, part: str = "all") -> tuple:
-    """All wakes packed for :func:`gustenv.aero._kernels.grid_induced_velocity`.
+    """All wakes packed for :func:`gustenv.aero._kernels.grid_velocity`.
 
     Parameters
     ----------
@@ -187,6 +187,6 @@ def velocity_from_grids(targets: np.ndarray, packed: tuple, core: float,
         out = np.zeros((targets.shape[0], 3))
     verts, vo, rw, cl, gs, gc = packed
     if rw.size and targets.shape[0]:
-        _kernels.grid_induced_velocity(np.ascontiguousarray(targets), verts, vo, rw, cl, gs, gc,
+        _kernels.grid_velocity(np.ascontiguousarray(targets), verts, vo, rw, cl, gs, gc,
                                        float(core), float(rc) ** 4, out)
     return out
