@@ -226,3 +226,91 @@ def deflect(P, V, h, r0, j0, j1, delta, rate):
             V[i, j, 0] = wx + vx * c + (ay * vz - az * vy) * s + ax * d + rate * (ay * qz - az * qy)
             V[i, j, 1] = wy + vy * c + (az * vx - ax * vz) * s + ay * d + rate * (az * qx - ax * qz)
             V[i, j, 2] = wz + vz * c + (ax * vy - ay * vx) * s + az * d + rate * (ax * qy - ay * qx)
+
+
+@njit(**_OPTS)
+def joukowski_loads(seg_a, seg_b, v_mid, trailing, ring_p, ring_m, gamma, gamma_dot, area,
+                    normals, rho, seg_force, seg_point, panel, unsteady):
+    """Segment and panel forces of a solved lattice (see :func:`gustenv.aero.forces.compute_loads`).
+
+    Outputs (overwritten): ``seg_force`` (ns, 3) = ρ Γ_s (v × dl), zero on trailing segments;
+    ``seg_point`` (ns, 3) the midpoints; ``unsteady`` (nb, 3) = ρ A Γ̇ n; ``panel`` (nb, 3) =
+    each ring's own Joukowski forces (its circulation on its four segments) plus ``unsteady``.
+    """
+    ns = seg_a.shape[0]
+    nb = gamma.shape[0]
+    for r in range(nb):
+        k = rho * area[r] * gamma_dot[r]
+        for c in range(3):
+            unsteady[r, c] = k * normals[r, c]
+            panel[r, c] = unsteady[r, c]
+    for s in range(ns):
+        for c in range(3):
+            seg_point[s, c] = 0.5 * (seg_a[s, c] + seg_b[s, c])
+        if trailing[s]:
+            seg_force[s, 0] = 0.0
+            seg_force[s, 1] = 0.0
+            seg_force[s, 2] = 0.0
+            continue
+        dx = seg_b[s, 0] - seg_a[s, 0]
+        dy = seg_b[s, 1] - seg_a[s, 1]
+        dz = seg_b[s, 2] - seg_a[s, 2]
+        fx = rho * (v_mid[s, 1] * dz - v_mid[s, 2] * dy)
+        fy = rho * (v_mid[s, 2] * dx - v_mid[s, 0] * dz)
+        fz = rho * (v_mid[s, 0] * dy - v_mid[s, 1] * dx)
+        gp = gamma[ring_p[s]] if ring_p[s] >= 0 else 0.0
+        gm = gamma[ring_m[s]] if ring_m[s] >= 0 else 0.0
+        g = gp - gm
+        seg_force[s, 0] = g * fx
+        seg_force[s, 1] = g * fy
+        seg_force[s, 2] = g * fz
+        if ring_p[s] >= 0:
+            r = ring_p[s]
+            panel[r, 0] += gp * fx
+            panel[r, 1] += gp * fy
+            panel[r, 2] += gp * fz
+        if ring_m[s] >= 0:
+            r = ring_m[s]
+            panel[r, 0] -= gm * fx
+            panel[r, 1] -= gm * fy
+            panel[r, 2] -= gm * fz
+
+
+@njit(**_OPTS)
+def station_loads(s0, s1, seg_col, seg_spanwise, seg_force, seg_point, p0, m, n, unsteady,
+                  centroid, ref, forces, moments):
+    """Loads of one surface lumped on its N+1 stations (see
+    :meth:`gustenv.aero.AeroResult.station_loads`), accumulated into ``forces``/``moments``
+    (N+1, 3): segments s0..s1−1 and panels p0..p0+M·N−1 of the surface, moments about
+    ``ref`` (N+1, 3)."""
+    for s in range(s0, s1):
+        j = seg_col[s]
+        w = 0.5 if seg_spanwise[s] else 1.0
+        _add(forces, moments, ref, j, w * seg_force[s, 0], w * seg_force[s, 1],
+             w * seg_force[s, 2], seg_point[s, 0], seg_point[s, 1], seg_point[s, 2])
+        if seg_spanwise[s]:
+            _add(forces, moments, ref, j + 1, w * seg_force[s, 0], w * seg_force[s, 1],
+                 w * seg_force[s, 2], seg_point[s, 0], seg_point[s, 1], seg_point[s, 2])
+    for i in range(m):
+        for j in range(n):
+            r = p0 + i * n + j
+            fx = 0.5 * unsteady[r, 0]
+            fy = 0.5 * unsteady[r, 1]
+            fz = 0.5 * unsteady[r, 2]
+            _add(forces, moments, ref, j, fx, fy, fz, centroid[r, 0], centroid[r, 1],
+                 centroid[r, 2])
+            _add(forces, moments, ref, j + 1, fx, fy, fz, centroid[r, 0], centroid[r, 1],
+                 centroid[r, 2])
+
+
+@njit(inline="always", **_OPTS)
+def _add(forces, moments, ref, j, fx, fy, fz, x, y, z):
+    forces[j, 0] += fx
+    forces[j, 1] += fy
+    forces[j, 2] += fz
+    rx = x - ref[j, 0]
+    ry = y - ref[j, 1]
+    rz = z - ref[j, 2]
+    moments[j, 0] += ry * fz - rz * fy
+    moments[j, 1] += rz * fx - rx * fz
+    moments[j, 2] += rx * fy - ry * fx

@@ -20,9 +20,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gustenv.aero import _geometry
 from gustenv.aero.lattice import Lattice, cross
 
-__all__ = ["AeroResult", "compute_loads"]
+__all__ = ["AeroResult", "compute_loads", "compute_loads_reference"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -121,10 +122,26 @@ class AeroResult:
         if points is None:
             ref = 0.5 * (s.vertices[0] + s.vertices[-1])
         else:
-            ref = np.asarray(points, dtype=np.float64)
+            ref = np.ascontiguousarray(points, dtype=np.float64)
             if ref.shape != (s.n + 1, 3):
                 raise ValueError(f"surface {name!r}: station points must have shape "
                                  f"{(s.n + 1, 3)}; got {ref.shape}")
+        forces = np.zeros((s.n + 1, 3))
+        moments = np.zeros((s.n + 1, 3))
+        _geometry.station_loads(int(g.seg_off[k]), int(g.seg_off[k + 1]), g.seg_col,
+                                g.seg_spanwise, self.segment_force, self.segment_point,
+                                sl.start, s.m, s.n, self.panel_force_unsteady, g.centroid, ref,
+                                forces, moments)
+        return forces, moments
+
+    def station_loads_reference(self, name: str, points=None) -> tuple:
+        """NumPy version of :meth:`station_loads` (same result to round-off), for the tests."""
+        k, s, sl = self._slice(name)
+        g = self.lattice.geometry
+        if points is None:
+            ref = 0.5 * (s.vertices[0] + s.vertices[-1])
+        else:
+            ref = np.asarray(points, dtype=np.float64)
         sel = g.seg_surface == k
         col = g.seg_col[sel]
         span = g.seg_spanwise[sel]
@@ -163,6 +180,22 @@ def compute_loads(lattice: Lattice, t: float, gamma: np.ndarray, gamma_dot: np.n
     rho : float
         Air density [kg/m³].
     """
+    g = lattice.geometry
+    ns, nb = g.seg_a.shape[0], gamma.shape[0]
+    seg_force, seg_point = np.empty((ns, 3)), np.empty((ns, 3))
+    panel, unsteady = np.empty((nb, 3)), np.empty((nb, 3))
+    _geometry.joukowski_loads(g.seg_a, g.seg_b, np.ascontiguousarray(v_mid), g.trailing,
+                              g.ring_p, g.ring_m, gamma, np.ascontiguousarray(gamma_dot, float),
+                              g.area, g.normals, float(rho), seg_force, seg_point, panel,
+                              unsteady)
+    return AeroResult(lattice=lattice, t=float(t), gamma=gamma, gamma_dot=gamma_dot,
+                      segment_force=seg_force, segment_point=seg_point,
+                      panel_force=panel, panel_force_unsteady=unsteady)
+
+
+def compute_loads_reference(lattice: Lattice, t: float, gamma: np.ndarray,
+                            gamma_dot: np.ndarray, v_mid: np.ndarray, rho: float) -> AeroResult:
+    """NumPy version of :func:`compute_loads` (same result to round-off), for the tests."""
     g = lattice.geometry
     dl = g.seg_b - g.seg_a
     f_unit = rho * cross(v_mid, dl)
