@@ -3,7 +3,14 @@
 Structures: a HALE-sized T-tail (wing 2 x 16 m with dihedral, fuselage, fin, tail: 32
 three-node elements, 65 nodes, free-flying in dynamics, clamped at the wing root in statics)
 and a 128-element straight beam. Prints a table of medians over several runs; never asserts.
-Takes ~10-20 s (numba compilation is cached after the first run).
+
+A second table times what the coupled step asks of the structure per time step: an FSI-like
+sequence of 4 sub-iterations whose loads change slightly (1e-3, then 2e-4, ... of a random
+pattern), the old way (checkpoint, then restore + full ``step`` per sub-iteration, as
+``Simulation._step`` does) and the new way (``begin_step``, 4 ``iterate``, ``commit``) with the
+tangent policies "refresh" (one full-Newton correction per sub-iteration) and "auto". It also
+times the pieces: residual, tangent (kernel), factorisation, back-substitution, state update.
+Takes ~30-60 s (numba compilation is cached after the first run).
 
 Run:  python benchmarks/bench_structure.py
 """
@@ -14,9 +21,17 @@ import os
 import platform
 import time
 
-import numpy as np
+import sys
+from pathlib import Path
 
-from gustenv.structure import (
+sys.path.insert(0, str(Path(__file__).parent))
+from _common import single_core  # noqa: E402
+
+single_core()
+
+import numpy as np  # noqa: E402
+
+from gustenv.structure import (  # noqa: E402
     Beam, Loads, LumpedMass, NewmarkIntegrator, section_mass, section_stiffness, solve_static,
     straight_beam,
 )
@@ -87,6 +102,114 @@ def bench_dynamic(beam: Beam, lo_fn, dt: float, n_steps: int = 40, repeat: int =
     return 1e3 * float(np.median(per)), float(np.mean(its))
 
 
+def _fsi_loads(f, n_steps, n_sub=4, seed=0):
+    """Loads of each sub-iteration of each step: the 1 Hz lift gust of ``lo_hale`` times
+    (1 + eps_k * pattern), eps_k = 1e-3 * 0.2^k (what converging FSI loads look like)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for n in range(n_steps):
+        base = 0.1 * f * np.sin(2 * np.pi * 0.025 * (n + 1)) + 0.02 * f
+        out.append([Loads(dead=base * (1 + 1e-3 * 0.2 ** k * rng.standard_normal(f.shape)))
+                    for k in range(n_sub)])
+    return out
+
+
+def bench_fsi(beam: Beam, f: np.ndarray, dt: float = 0.025, n_steps: int = 40,
+              repeat: int = 5) -> dict:
+    """ms per time step of the FSI-like sequence, old way and new way (medians over steps and
+    repeats), and the new way's mean tangent refreshes per step."""
+    seq = _fsi_loads(f, n_steps)
+    lo0 = Loads(dead=0.02 * f)
+    out = {}
+
+    def old(reuse):
+        integ = NewmarkIntegrator(beam, dt, loads=lo0, free=True, reuse_tangent=reuse)
+        times = []
+        for loads in seq:
+            t0 = time.perf_counter()
+            cp = integ.checkpoint()
+            for k, lo in enumerate(loads):
+                if k:
+                    integ.restore(cp)
+                integ.step(lo, warm_start=k > 0)
+            times.append(time.perf_counter() - t0)
+        return times, 0.0
+
+    def new(policy):
+        integ = NewmarkIntegrator(beam, dt, loads=lo0, free=True)
+        times, refresh = [], 0
+        for loads in seq:
+            t0 = time.perf_counter()
+            integ.begin_step()
+            for lo in loads:
+                _, info = integ.iterate(lo, tangent=policy)
+                refresh += info["refreshed"]
+            integ.commit()
+            times.append(time.perf_counter() - t0)
+        return times, refresh / len(seq)
+
+    cases = [("old: restore + step, full Newton", old, False),
+             ("old: restore + step, reuse_tangent", old, True)]
+    if hasattr(NewmarkIntegrator, "begin_step"):
+        cases += [("new: iterate, tangent='refresh'", new, "refresh"),
+                  ("new: iterate, tangent='auto'", new, "auto")]
+    for name, fn, arg in cases:
+        fn(arg)  # warm-up / compilation
+        ts, ref = [], 0.0
+        for _ in range(repeat):
+            t, ref = fn(arg)
+            ts += t
+        out[name] = (1e3 * float(np.median(ts)), ref)
+    return out
+
+
+def bench_pieces(beam: Beam, f: np.ndarray, dt: float = 0.025, repeat: int = 400) -> dict:
+    """Median ms of the pieces of one correction at a mid-step state of the free HALE."""
+    from gustenv.structure import _kernels as K
+    integ = NewmarkIntegrator(beam, dt, loads=Loads(dead=0.02 * f), free=True)
+    lo = Loads(dead=0.1 * f, gravity=[0, 0, -9.81])
+    for _ in range(5):
+        integ.step(lo)
+    st, asm = integ.state, integ.asm
+    lo = lo.resolved(beam)
+    inc = np.concatenate([dt * st.vel, dt * st.omega], axis=1).ravel()
+    mode = K.STIFF | K.INERTIA | K.EXTERNAL | K.DYNAMIC
+    args = (st, inc, lo, mode, dt, integ.beta, integ.gamma, None)
+    _, lu = asm.evaluate(*args, want_jac="lu")
+    rhs = np.ones(asm.n_free)
+
+    def med(fn):
+        fn()
+        ts = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            fn()
+            ts.append(time.perf_counter() - t0)
+        return 1e3 * float(np.median(ts))
+    out = {"residual (evaluate)": med(lambda: asm.evaluate(*args, want_jac=False)),
+           "residual + tangent + factorisation (evaluate 'lu')":
+               med(lambda: asm.evaluate(*args, want_jac="lu")),
+           "back-substitution": med(lambda: lu.solve(rhs)),
+           "state update (increment -> BeamState)":
+               med(lambda: integ._state_from_increment(st, inc, dt, None))
+           if hasattr(integ, "_state_from_increment") else float("nan"),
+           "Loads.resolved": med(lambda: Loads(dead=lo.dead).resolved(beam))}
+    if hasattr(NewmarkIntegrator, "begin_step"):
+        def one(policy):
+            integ.begin_step()
+            integ.iterate(lo)
+            t0 = time.perf_counter()
+            integ.iterate(lo, tangent=policy)
+            t = time.perf_counter() - t0
+            integ.abandon()
+            return t
+        for policy in ("reuse", "refresh"):
+            one(policy)
+            out[f"iterate (a later correction), tangent='{policy}'"] = \
+                1e3 * float(np.median([one(policy) for _ in range(repeat // 4)]))
+    return out
+
+
 def main() -> None:
     try:  # small LUs are faster single-threaded (and far faster when cores are shared)
         from threadpoolctl import threadpool_limits
@@ -125,6 +248,15 @@ def _main(blas_note: str) -> None:
           f"{'ms/dyn step (free)':>20}{'its/step':>10}")
     for name, a, b, c, d in rows:
         print(f"{name:<36}{a:>22.2f}{b:>6d}{c:>20.2f}{d:>10.2f}")
+
+    print("\nFSI-like sequence, free HALE T-tail (4 sub-iterations per step, loads changing "
+          "1e-3, 2e-4, ...):")
+    print(f"{'way':<44}{'ms / step':>10}{'refreshes / step':>18}")
+    for name, (ms, ref) in bench_fsi(hale_f, f).items():
+        print(f"{name:<44}{ms:>10.2f}{ref:>18.2f}")
+    print("\npieces (median ms):")
+    for name, ms in bench_pieces(hale_f, f).items():
+        print(f"  {name:<58}{ms:>8.3f}")
 
 
 if __name__ == "__main__":

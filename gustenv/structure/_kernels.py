@@ -572,3 +572,47 @@ def gauss_triads(Q, conn, q0, pts):
             ph = n[0] * phi[0] + n[2] * phi[2]
             out[e, g] = rotmat(quat_mul(qm[1], quat_from_crv(ph))).real
     return out
+
+
+@njit(cache=True)
+def apply_increment(xb, qb, vb, ab, omb, alb, inc, dynamic, dt, beta, gamma):
+    """State after increments ``inc`` (nn, 6) = (dx, theta) from a base state (real arrays).
+
+    ``x = xb + dx``, ``q = qb exp(theta)`` (normalised); with ``dynamic`` also the Newmark
+    accelerations and velocities, ``a = (dx - dt v - dt^2 (1/2 - beta) a_b) / (beta dt^2)``,
+    ``v = v_b + dt ((1 - gamma) a_b + gamma a)``, and the same for the material angular ones.
+    Returns pos, quat, vel, acc, omega, alpha (nn rows; the last four zeros without
+    ``dynamic``). Same formulas as :func:`gustenv.structure.assembly.updated_state`.
+    """
+    nn = xb.shape[0]
+    pos = np.empty((nn, 3))
+    quat = np.empty((nn, 4))
+    vel = np.zeros((nn, 3))
+    acc = np.zeros((nn, 3))
+    om = np.zeros((nn, 3))
+    al = np.zeros((nn, 3))
+    c1 = 1.0 / (beta * dt * dt)
+    h = dt * dt * (0.5 - beta)
+    for i in range(nn):
+        t0, t1, t2 = inc[i, 3], inc[i, 4], inc[i, 5]
+        t = np.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+        half = 0.5 * t
+        s = 0.5 - t * t / 48.0 if t < 1e-8 else np.sin(half) / t
+        e0, e1, e2, e3 = np.cos(half), s * t0, s * t1, s * t2
+        w1, x1, y1, z1 = qb[i, 0], qb[i, 1], qb[i, 2], qb[i, 3]
+        q0 = w1 * e0 - x1 * e1 - y1 * e2 - z1 * e3
+        q1 = w1 * e1 + x1 * e0 + y1 * e3 - z1 * e2
+        q2 = w1 * e2 - x1 * e3 + y1 * e0 + z1 * e1
+        q3 = w1 * e3 + x1 * e2 - y1 * e1 + z1 * e0
+        n = np.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        quat[i, 0], quat[i, 1], quat[i, 2], quat[i, 3] = q0 / n, q1 / n, q2 / n, q3 / n
+        for k in range(3):
+            pos[i, k] = xb[i, k] + inc[i, k]
+            if dynamic:
+                a = c1 * (inc[i, k] - dt * vb[i, k] - h * ab[i, k])
+                acc[i, k] = a
+                vel[i, k] = vb[i, k] + dt * ((1.0 - gamma) * ab[i, k] + gamma * a)
+                b = c1 * (inc[i, 3 + k] - dt * omb[i, k] - h * alb[i, k])
+                al[i, k] = b
+                om[i, k] = omb[i, k] + dt * ((1.0 - gamma) * alb[i, k] + gamma * b)
+    return pos, quat, vel, acc, om, al

@@ -315,11 +315,12 @@ def _qexp_rows(v: np.ndarray) -> np.ndarray:
 
 def updated_state(base: BeamState, inc: np.ndarray, presc: np.ndarray,
                   prescribed_state: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Positions and quaternions after applying increments (prescribed nodes as given)."""
-    inc = inc.reshape(-1, 6)
-    pos = base.pos + inc[:, :3]
-    quat = _qmul_rows(base.quat, _qexp_rows(inc[:, 3:]))
-    quat /= np.linalg.norm(quat, axis=1)[:, None]
+    """Positions and quaternions after applying increments (prescribed nodes as given);
+    :func:`~gustenv.structure._kernels.apply_increment` (the NumPy reference of the rotation
+    update is :func:`_qmul_rows` / :func:`_qexp_rows`)."""
+    inc = np.ascontiguousarray(inc.reshape(-1, 6), dtype=float)
+    pos, quat = K.apply_increment(base.pos, base.quat, base.vel, base.acc, base.omega,
+                                  base.alpha, inc, False, 1.0, 0.25, 0.5)[:2]
     if prescribed_state is not None:
         pos[presc] = prescribed_state[0][presc]
         quat[presc] = prescribed_state[1][presc]

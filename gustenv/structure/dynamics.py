@@ -35,7 +35,7 @@ from scipy.sparse.linalg import splu
 
 from gustenv.errors import ConvergenceError
 from gustenv.structure import _kernels as K
-from gustenv.structure.assembly import Assembler, BeamState, Loads, updated_state
+from gustenv.structure.assembly import Assembler, BeamState, Loads
 from gustenv.structure.beam import Beam
 from gustenv.structure.rotations import quat_mul, rotmat
 from gustenv.structure.statics import newton
@@ -150,6 +150,12 @@ class NewmarkIntegrator:
     tangent_contraction : float
         :meth:`iterate` with ``tangent="auto"``: refactorise when a correction is larger than
         this fraction of the previous one of the same step (default 0.5).
+    tangent_rtol : float
+        :meth:`iterate` with ``tangent="auto"``: refactorise when a correction is larger than
+        this fraction of the step's increment (default 1e-4). Measured in the coupled HALE
+        flight (IQN-ILS FSI, tolerance 1e-4, 40 steps): 1e-3 and 1e-4 need as many FSI
+        iterations as a fresh tangent at every correction (4.7 per step) with 2.6 and 3.4
+        refactorisations per step; 1e-2 makes the FSI iteration diverge.
     max_substeps : int
         If Newton fails, the step is retried as two half steps (loads interpolated linearly
         in time), recursively up to this depth (2**depth substeps); ``self.substeps`` counts
@@ -162,7 +168,7 @@ class NewmarkIntegrator:
                  reference_node: int | None = None, tol: float = 1e-9, max_iter: int = 25,
                  motion: FrameMotion | None = None, reuse_tangent: bool = True,
                  max_substeps: int = 3, tangent_max_age: int = 20,
-                 tangent_contraction: float = 0.5):
+                 tangent_contraction: float = 0.5, tangent_rtol: float = 1e-4):
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt = {dt}; must be > 0")
         if not (0.0 <= damping <= 0.5):
@@ -183,6 +189,9 @@ class NewmarkIntegrator:
             raise ValueError(f"tangent_contraction = {tangent_contraction}; valid range (0, 1)")
         self.tangent_max_age = int(tangent_max_age)
         self.tangent_contraction = float(tangent_contraction)
+        if not tangent_rtol >= 0.0:
+            raise ValueError(f"tangent_rtol = {tangent_rtol}; must be >= 0")
+        self.tangent_rtol = float(tangent_rtol)
         self._open: _OpenStep | None = None
         if int(max_substeps) < 0:
             raise ValueError(f"max_substeps = {max_substeps}; must be >= 0")
@@ -401,34 +410,39 @@ class NewmarkIntegrator:
             else:
                 r, _ = asm.evaluate(st, inc, lo, mode, dt, self.beta, self.gamma, o.ps,
                                     want_jac=False)
-        rf = r[asm.free]
-        nr = float(np.linalg.norm(rf))
+        rf = r if asm.n_free == r.size else r[asm.free]
+        nr = float(np.sqrt(rf @ rf))
         o.history.append(nr)
         if not np.isfinite(nr):
             raise ConvergenceError("beam Newmark (iterate)", o.history,
                                    step=self.step_count + 1, tolerance=self.tol)
         scale = max(o.history[0], o.fscale)
         delta = cache["lu"].solve(-rf)
-        dn = float(np.linalg.norm(delta))
-        if (tangent == "auto" and not refresh and len(o.history) > 2 and
-                dn > self.tangent_contraction * o.last_correction):
-            # the stale tangent no longer contracts: refactorise at this iterate
+        dn = float(np.sqrt(delta @ delta))
+        inc_norm = float(np.sqrt(inc @ inc))
+        if tangent == "auto" and not refresh and (
+                dn > self.tangent_rtol * inc_norm or
+                (len(o.history) > 2 and dn > self.tangent_contraction * o.last_correction)):
+            # a large correction (where a stale tangent's error, ~ a tenth of it, would
+            # matter), or the stale tangent no longer contracts: refactorise at this iterate
             self._factorise(o, inc, lo, cache)
             refresh = True
             delta = cache["lu"].solve(-rf)
-            dn = float(np.linalg.norm(delta))
-        rot = asm.free_dofs % 6 >= 3
-        big = np.abs(delta[rot]).max() if rot.any() else 0.0
+            dn = float(np.sqrt(delta @ delta))
+        big = np.abs(delta.reshape(-1, 6)[:, 3:]).max() if delta.size else 0.0
         if big > 0.5:  # as in newton(): at most 0.5 rad per node and correction
             delta = delta * (0.5 / big)
             dn *= 0.5 / big
         inc = inc.copy()
-        inc[asm.free_dofs] += delta
+        if asm.n_free == inc.size:
+            inc += delta
+        else:
+            inc[asm.free_dofs] += delta
         o.inc, o.loads, o.last_correction = inc, lo, dn
         o.trial = self._state_from_increment(st, inc, dt, o.ps)
         rel = nr / scale if scale > 0 else 0.0
         info = {"residual": rel, "residual_abs": nr, "correction": dn,
-                "increment": float(np.linalg.norm(inc)), "refreshed": refresh,
+                "increment": float(np.sqrt(inc @ inc)), "refreshed": refresh,
                 "iteration": len(o.history), "converged": rel <= self.tol}
         return o.trial, info
 
@@ -544,16 +558,13 @@ class NewmarkIntegrator:
                               ps) -> BeamState:
         """The state at ``st.time + dt`` that the Newmark relations give for increment ``inc``
         (prescribed nodes as ``ps``)."""
-        be, ga = self.beta, self.gamma
-        inc = inc.reshape(-1, 6)
-        pos, quat = updated_state(st, inc, self.asm.presc, ps)
-        c1 = 1.0 / (be * dt * dt)
-        acc = c1 * (inc[:, :3] - dt * st.vel - dt * dt * (0.5 - be) * st.acc)
-        vel = st.vel + dt * ((1 - ga) * st.acc + ga * acc)
-        alpha = c1 * (inc[:, 3:] - dt * st.omega - dt * dt * (0.5 - be) * st.alpha)
-        omega = st.omega + dt * ((1 - ga) * st.alpha + ga * alpha)
+        inc = np.ascontiguousarray(inc.reshape(-1, 6))
+        pos, quat, vel, acc, omega, alpha = K.apply_increment(
+            st.pos, st.quat, st.vel, st.acc, st.omega, st.alpha, inc, True, dt, self.beta,
+            self.gamma)
         if ps is not None:
             pr = self.asm.presc
+            pos[pr], quat[pr] = ps[0][pr], ps[1][pr]
             rt = np.array([rotmat(q) for q in quat[pr]])
             vel[pr], acc[pr] = ps[2][pr], ps[3][pr]
             omega[pr] = np.einsum("nji,nj->ni", rt, ps[4][pr])

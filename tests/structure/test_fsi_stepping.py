@@ -148,7 +148,8 @@ def test_fsi_api_errors_and_abandon():
 
 def test_iterate_tangent_modes():
     """tangent="refresh" refactorises at every call, "reuse" never once a tangent exists,
-    "auto" at the first call (none yet) and then keeps it while corrections contract."""
+    "auto" at the first call (none yet), then keeps it while corrections contract and stay
+    below tangent_rtol of the increment."""
     _, integ, lo = _hale_in_flight(np.eye(3))
     integ.begin_step()
     assert [integ.iterate(lo, tangent="refresh")[1]["refreshed"] for _ in range(2)] == \
@@ -157,9 +158,14 @@ def test_iterate_tangent_modes():
         [False, False]
     integ.commit()
     integ._tangent.clear()
+    integ.tangent_rtol = 1.0       # only the contraction test
     integ.begin_step()
     flags = [integ.iterate(lo)[1]["refreshed"] for _ in range(4)]
     assert flags[0] and not any(flags[1:])
+    integ.abandon()
+    integ.tangent_rtol = 1e-12     # every correction is "large": refresh each time
+    integ.begin_step()
+    assert all(integ.iterate(lo)[1]["refreshed"] for _ in range(3))
 
 
 def test_free_fall_through_iterate():

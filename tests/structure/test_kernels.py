@@ -159,3 +159,34 @@ def test_banded_and_sparse_factorisations_agree():
     np.testing.assert_allclose(lu.solve(rhs), ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
     np.testing.assert_allclose(SparseLU(jac.tocsc()).solve(rhs), ref, rtol=1e-12,
                                atol=1e-12 * np.abs(ref).max())
+
+
+def test_apply_increment_matches_numpy_reference():
+    """The fused state update (numba) equals the NumPy reference: x + dx, q exp(theta) via
+    the row-wise quaternion product and exponential map, and the Newmark relations for
+    accelerations and velocities (to 1e-14 relative), including tiny rotations (< 1e-8)."""
+    from gustenv.structure import _kernels as K
+    from gustenv.structure.assembly import _qexp_rows, _qmul_rows
+    rng = np.random.default_rng(5)
+    nn = 9
+    xb, vb, ab, omb, alb = (rng.standard_normal((nn, 3)) for _ in range(5))
+    qb = rng.standard_normal((nn, 4))
+    qb /= np.linalg.norm(qb, axis=1)[:, None]
+    inc = 0.3 * rng.standard_normal((nn, 6))
+    inc[0, 3:] = 1e-10
+    dt, be, ga = 0.025, 0.2525, 0.505
+    pos, quat, vel, acc, om, al = K.apply_increment(xb, qb, vb, ab, omb, alb, inc, True, dt,
+                                                    be, ga)
+    q = _qmul_rows(qb, _qexp_rows(inc[:, 3:]))
+    q /= np.linalg.norm(q, axis=1)[:, None]
+    c1 = 1.0 / (be * dt * dt)
+    a = c1 * (inc[:, :3] - dt * vb - dt * dt * (0.5 - be) * ab)
+    b = c1 * (inc[:, 3:] - dt * omb - dt * dt * (0.5 - be) * alb)
+    np.testing.assert_allclose(pos, xb + inc[:, :3], rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(quat, q, rtol=1e-14, atol=1e-15)
+    np.testing.assert_allclose(acc, a, rtol=1e-12, atol=1e-12 * np.abs(a).max())
+    np.testing.assert_allclose(vel, vb + dt * ((1 - ga) * ab + ga * a), rtol=1e-12,
+                               atol=1e-12 * np.abs(vel).max())
+    np.testing.assert_allclose(al, b, rtol=1e-12, atol=1e-12 * np.abs(b).max())
+    np.testing.assert_allclose(om, omb + dt * ((1 - ga) * alb + ga * b), rtol=1e-12,
+                               atol=1e-12 * np.abs(om).max())
