@@ -71,9 +71,15 @@ class BoundSystem:
     The AIC (normal-wash per unit ring circulation) is invariant under rigid motion of the
     whole lattice. So when the new lattice vertices are the cached ones moved rigidly —
     best-fit rotation R and translation (Kabsch), largest residual at most ``reuse_tol`` —
-    the LU is reused: a rigid aircraft translating and rotating in G is factored once. (The
-    velocities at the force points are summed directly over the bound segments once Γ is
-    known, so nothing else depends on the cached geometry.)
+    the LU is reused: a rigid aircraft translating and rotating in G is factored once. With
+    it goes the bound velocity matrix at the force points (velocity per unit ring
+    circulation, covariant: rotated by R), built at the first reuse when ``reuse_tol`` is 0
+    and at every factorisation when it is > 0. Without a reuse the force-point velocities
+    are summed directly over the bound segments once Γ is known.
+
+    A ``reuse_tol`` > 0 is an approximation for deforming lattices: the AIC, LU and velocity
+    matrix of the cached geometry are used for any lattice within ``reuse_tol`` of a rigid
+    motion of it (error ∝ the residual; measured in ``tests/aero/test_reuse.py``).
 
     Parameters
     ----------
@@ -84,17 +90,32 @@ class BoundSystem:
         up to round-off of 1e-12 times the lattice extent; None: never reuse).
     rc : float
         Smooth (Vatistas) core radius [m]; 0 for the hard cut-off only.
+    refine : int
+        For a new (deformed) geometry, at most this many steps of iterative refinement with
+        the cached LU, ``Γ += LU⁻¹ (b − A Γ)``, before a fresh factorisation; accepted only
+        when the last correction is at round-off (≤ 4 ε max|Γ|), so the result is the direct
+        solution to round-off. Within an FSI step the AIC changes by ~1e-6 relative and two or
+        three steps suffice. 0: factor every new geometry. Not used when ``reuse_tol`` > 0
+        (a new geometry is then factored to become the reference).
     """
 
-    def __init__(self, core: float, reuse_tol: float | None = 0.0, rc: float = 0.0):
+    def __init__(self, core: float, reuse_tol: float | None = 0.0, rc: float = 0.0,
+                 refine: int = 6):
         if reuse_tol is not None and not float(reuse_tol) >= 0.0:
             raise ValueError(f"aic_reuse_tol must be >= 0 [m] or None; got {reuse_tol!r}")
+        if int(refine) != refine or refine < 0:
+            raise ValueError(f"lu_refinement must be an integer >= 0; got {refine!r}")
+        self.refine = int(refine)
+        self.refinements = 0         # solves accepted from refinement
+        self.factorisations = 0
         self.core = float(core)
         self.rc4 = float(rc) ** 4
         self.reuse_tol = None if reuse_tol is None else float(reuse_tol)
         self._ref = None             # cached vertices, centred
         self._ref_r = None           # their distances from the centroid
         self._lu = None
+        self._bvel = None            # (nf * 3, nb) velocity matrix and the frame it is in
+        self._bvel_rot = None
         self.assemblies = 0
 
     def _rigid_match(self, verts: np.ndarray):
@@ -115,8 +136,55 @@ class BoundSystem:
             return rot
         return None
 
+    def _assemble(self, lattice: Lattice, strip):
+        g = lattice.geometry
+        nb = lattice.n_panels
+        self.assemblies += 1
+        aic = np.empty((nb, nb))
+        hit = _kernels.grid_normalwash(g.colloc, g.normals, g.ring_verts, g.grid_off,
+                                       g.grid_rows, g.grid_cols, g.offsets[:-1], self.core,
+                                       self.rc4, aic)
+        if hit >= 0:
+            self._raise_crossing(lattice, int(hit))
+        if strip is not None:
+            sa, sb, rp, rm = wake_strip_segments(lattice, *strip)
+            _kernels.normalwash_matrix(g.colloc, g.normals, _cm(sa), _cm(sb), rp, rm, self.core,
+                                       self.rc4, aic)
+        return aic
+
+    def _factor(self, aic, lattice: Lattice, strip):
+        self.factorisations += 1
+        lu = lu_factor(aic, check_finite=True)
+        diag = np.abs(np.diag(lu[0]))
+        if not (diag > 1e-14 * diag.max()).all():
+            i = int(np.argmin(diag))
+            raise ValueError(f"the influence matrix is singular near {lattice.locate_panel(i)}:"
+                             " overlapping or folded panels")
+        self._bvel = self._bvel_rot = None
+        if strip is not None:
+            self._ref, self._ref_r, self._lu = None, None, None
+        else:
+            verts = lattice.geometry.ring_verts.T
+            y = verts - verts.mean(axis=0)
+            self._ref, self._ref_r, self._lu = y, np.sqrt(np.einsum("ij,ij->i", y, y)), lu
+            if self.reuse_tol:
+                self._bvel, self._bvel_rot = self._velocity_matrix(lattice), np.eye(3)
+        return lu
+
+    def _velocity_matrix(self, lattice: Lattice) -> np.ndarray:
+        """(nf * 3, nb) velocity at the non-trailing segment midpoints per unit ring Γ."""
+        g = lattice.geometry
+        force = ~g.trailing
+        mids = np.ascontiguousarray(0.5 * (g.seg_a[force] + g.seg_b[force]))
+        nb = lattice.n_panels
+        bvel = np.empty((mids.shape[0], 3, nb))
+        _kernels.grid_ring_influence(mids, np.zeros_like(mids), g.ring_verts, g.grid_off,
+                                     g.grid_rows, g.grid_cols, g.offsets[:-1], self.core,
+                                     self.rc4, np.zeros((0, 0)), bvel)
+        return bvel.reshape(-1, nb)
+
     def factor(self, lattice: Lattice, strip=None):
-        """LU of the AIC of ``lattice``.
+        """LU of the AIC of ``lattice`` (reused after a rigid motion).
 
         Parameters
         ----------
@@ -132,36 +200,51 @@ class BoundSystem:
         rot : (3, 3) float64
             Rotation from the cached geometry's frame to the current one.
         """
-        g = lattice.geometry
-        verts = g.ring_verts.T
         if strip is None:
-            rot = self._rigid_match(verts)
+            rot = self._rigid_match(lattice.geometry.ring_verts.T)
             if rot is not None:
                 return self._lu, None, rot
-        nb = lattice.n_panels
-        aic = np.empty((nb, nb))
-        hit = _kernels.grid_normalwash(g.colloc, g.normals, g.ring_verts, g.grid_off,
-                                       g.grid_rows, g.grid_cols, g.offsets[:-1], self.core,
-                                       self.rc4, aic)
-        if hit >= 0:
-            self._raise_crossing(lattice, int(hit))
-        if strip is not None:
-            sa, sb, rp, rm = wake_strip_segments(lattice, *strip)
-            _kernels.normalwash_matrix(g.colloc, g.normals, _cm(sa), _cm(sb), rp, rm, self.core,
-                                       self.rc4, aic)
-        self.assemblies += 1
-        lu = lu_factor(aic, check_finite=True)
-        diag = np.abs(np.diag(lu[0]))
-        if not (diag > 1e-14 * diag.max()).all():
-            i = int(np.argmin(diag))
-            raise ValueError(f"the influence matrix is singular near {lattice.locate_panel(i)}:"
-                             " overlapping or folded panels")
-        if strip is not None:
-            self._ref, self._ref_r, self._lu = None, None, None
-            return lu, None, np.eye(3)
-        y = verts - verts.mean(axis=0)
-        self._ref, self._ref_r, self._lu = y, np.sqrt(np.einsum("ij,ij->i", y, y)), lu
-        return lu, None, np.eye(3)
+        return self._factor(self._assemble(lattice, strip), lattice, strip), None, np.eye(3)
+
+    def circulation(self, lattice: Lattice, rhs: np.ndarray, strip=None):
+        """Γ (nb,) solving ``A Γ = rhs`` for ``lattice`` (with a folded steady ``strip``).
+
+        Reuses the cached LU after a rigid motion (within ``reuse_tol``); otherwise assembles
+        the AIC and refines with the cached LU (see ``refine``), factoring afresh when that
+        does not converge.
+
+        Returns
+        -------
+        gamma : (nb,) float64
+        reused : None or (bvel, rot)
+            On a reuse, the bound velocity matrix (:meth:`factor`'s ``bvel`` layout) and the
+            rotation taking its velocities to the current frame.
+        """
+        if strip is None:
+            rot = self._rigid_match(lattice.geometry.ring_verts.T)
+            if rot is not None:
+                if self._bvel is None:
+                    self._bvel, self._bvel_rot = self._velocity_matrix(lattice), rot
+                return self.solve(self._lu, rhs), (self._bvel, rot @ self._bvel_rot.T)
+        aic = self._assemble(lattice, strip)
+        lu = self._lu
+        # with reuse_tol > 0 a fresh factorisation becomes the new reference geometry, so the
+        # next sub-iterations (within reuse_tol of it) reuse it; refinement would keep an old one
+        if (strip is None and self.refine and not self.reuse_tol and lu is not None
+                and lu[0].shape == aic.shape):
+            x = self.solve(lu, rhs)
+            prev = np.inf
+            for _ in range(self.refine):
+                dx = self.solve(lu, rhs - aic @ x)
+                x += dx
+                step = float(np.abs(dx).max())
+                if step <= 4.0 * np.finfo(float).eps * float(np.abs(x).max()):
+                    self.refinements += 1
+                    return x, None
+                if not step < 0.1 * prev:             # not converging fast: refactor
+                    break
+                prev = step
+        return self.solve(self._factor(aic, lattice, strip), rhs), None
 
     def _raise_crossing(self, lattice: Lattice, t: int):
         g = lattice.geometry

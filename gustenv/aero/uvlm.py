@@ -66,7 +66,9 @@ class UVLM:
     aic_reuse_tol : float or None
         The LU and bound velocity matrix are reused when the lattice has only moved rigidly
         (residual of the best rigid fit ≤ this [m]; None: never); see
-        :class:`~gustenv.aero.circulation.BoundSystem`.
+        :class:`~gustenv.aero.circulation.BoundSystem`. 0 (default): exact rigid motion
+        only — exact. > 0: an approximation for a deforming lattice (FSI sub-iterations
+        within a few mm of each other), error ∝ the residual.
     wake_reuse_tol : float or None
         Within one time step the wake beyond its first row is fixed in G, so its induced
         velocity at the collocation and force points is kept from the step's first solve and
@@ -81,13 +83,18 @@ class UVLM:
         The error drops from ``|δx| |∇v|`` to ``|δx|² |∇∇v| / 2`` (a 1 cm move of the HALE
         lattice: see ``tests/aero/test_reuse.py``); the evaluation costs ~1.6× the plain one.
         False (default): constant reuse.
+    lu_refinement : int
+        For a deformed lattice, at most this many steps of iterative refinement with the
+        last LU before factoring afresh; the result equals the direct solve to round-off
+        (see :class:`~gustenv.aero.circulation.BoundSystem`). 0: factor every new geometry.
     """
 
     def __init__(self, lattice: Lattice, dt: float, *, rho: float = 1.225, background=None,
                  wake_rows: int | None = None, core_radius: float = 1e-6,
                  smooth_core: float = 0.0,
                  gamma_dot_order: int = 2, aic_reuse_tol: float | None = 0.0,
-                 wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False):
+                 wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
+                 lu_refinement: int = 6):
         if not isinstance(lattice, Lattice):
             raise ValueError(f"lattice must be a gustenv.aero.Lattice; got {type(lattice)!r}")
         self.lattice = lattice
@@ -103,7 +110,7 @@ class UVLM:
         self.background = Background(background)
         self.wake_rows = wake_rows
         self.wakes = [Wake(s.name, s.n, wake_rows) for s in lattice.surfaces]
-        self.system = BoundSystem(self.core, aic_reuse_tol, self.rc)
+        self.system = BoundSystem(self.core, aic_reuse_tol, self.rc, lu_refinement)
         self.t = None
         self.result: AeroResult | None = None
         self._hist: list = []        # Γ of previous accepted steps, newest first
@@ -176,8 +183,7 @@ class UVLM:
             v_far = None
             v_c = velocity_from_segments(g.colloc, *wake_segs, self.core, rc=self.rc)
         rhs = -np.einsum("ij,ij->i", vb_c - g.colloc_vel + v_c, g.normals)
-        lu = self.system.factor(lattice, strip)[0]
-        gamma = self.system.solve(lu, rhs)
+        gamma, reused = self.system.circulation(lattice, rhs, strip)
         if not np.isfinite(gamma).all():
             i = int(np.argmax(~np.isfinite(gamma)))
             raise ValueError(f"non-finite circulation at {lattice.locate_panel(i)}")
@@ -185,8 +191,18 @@ class UVLM:
         v_mid = vb_m - g.seg_vel[force_seg]
         if v_far is not None:
             v_mid += v_far[nc:]
-            velocity_from_grids(mids, pack_extended(g, self.wakes, gamma), self.core,
-                                out=v_mid, rc=self.rc)
+            if reused is not None:
+                bvel, rot = reused
+                v_mid += (bvel @ gamma).reshape(-1, 3) @ rot.T
+                velocity_from_grids(mids, pack_near(g, self.wakes), self.core, out=v_mid,
+                                    rc=self.rc)
+            else:
+                velocity_from_grids(mids, pack_extended(g, self.wakes, gamma), self.core,
+                                    out=v_mid, rc=self.rc)
+        elif reused is not None:
+            bvel, rot = reused
+            v_mid += (bvel @ gamma).reshape(-1, 3) @ rot.T
+            velocity_from_segments(mids, *wake_segs, self.core, out=v_mid, rc=self.rc)
         else:
             velocity_from_segments(mids, *wake_segs, self.core, out=v_mid, rc=self.rc)
             velocity_from_segments(mids, g.seg_a, g.seg_b,
