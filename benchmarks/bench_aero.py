@@ -1,6 +1,6 @@
 """UVLM speed: milliseconds per aerodynamic solve for the HALE-sized lattice, and scaling.
 
-Run: ``python benchmarks/bench_aero.py [--repeat 7]`` (about 20 s, one core). Prints tables;
+Run: ``python benchmarks/bench_aero.py [--repeat 7]`` (about a minute, one core). Prints tables;
 asserts nothing. The HALE-sized lattice follows the aircraft issue: right and left wings
 (16 m semispan, chord 1 m, 16 × 4 panels each), two tailplane halves and a fin (8 × 4 each):
 224 bound panels, 20 wake rows per surface (1120 wake panels), Δt = 0.025 s, U = 10 m/s.
@@ -13,11 +13,20 @@ Columns (median of ``--repeat`` calls, BLAS pinned to one thread), all in ms:
 - step flex: ``step`` of a deformed lattice (flexible aircraft, first solve of a time step):
   everything recomputed. Exact.
 - FSI iter: a further ``solve`` of a deformed lattice in the same step (an FSI
-  sub-iteration): AIC, LU, bound velocity matrix and wake influence recomputed. Exact.
+  sub-iteration): AIC and the whole wake influence recomputed, the LU refined (exact).
 - FSI iter 1 mm: the same with ``wake_reuse_tol = 1e-3`` m (vertices moved <= 0.13 mm):
   the far wake's velocity is kept from the step's first solve; the first wake row is
   recomputed.
+- step grad / FSI iter grad: ``wake_reuse_tol = 0.05, far_wake_gradient=True``: the step's
+  first solve also computes the far wake's velocity gradient, later solves use the
+  first-order update (error ~1e-5 of the loads for the HALE's ~1 cm FSI corrections).
+- FSI iter grad+AIC: in addition ``aic_reuse_tol = 2e-3``: the LU and bound velocity
+  matrix of the step's first solve are reused for lattices within 2 mm of a rigid motion.
 - re-solve: an unchanged lattice solved again (all influence reused). Exact.
+
+A second table times the per-sub-iteration bookkeeping of the HALE lattice: building the
+Lattice from vertex grids (5 Surface objects, validated) with three control deflections
+(``deflect_grids``) and its ring geometry, and ``station_loads`` for all surfaces.
 """
 
 from __future__ import annotations
@@ -80,30 +89,66 @@ def _bent(lat, amount):
     return lat.with_vertices(new)
 
 
+def _solver(lat, wake_rows, **kw):
+    solver = UVLM(lat, dt=0.025, background=_wind, wake_rows=wake_rows, **kw)
+    solver.initialise(mode="steady")
+    for _ in range(wake_rows + 2):         # fill the wake with a history
+        solver.step()
+    return solver
+
+
 def bench(scale, wake_rows, repeat):
     lat = hale_lattice(scale)
-    row = [lat.n_panels]
-    for tol in (0.0, 1e-3):
-        solver = UVLM(lat, dt=0.025, background=_wind, wake_rows=wake_rows,
-                      wake_reuse_tol=tol)
-        solver.initialise(mode="steady")
-        for _ in range(wake_rows + 2):         # fill the wake with a history
-            solver.step()
-        bent = [_bent(lat, 1e-7 * (1 + k % 5)) for k in range(3 * repeat)]   # <= 0.13 mm
+    bent = [_bent(lat, 1e-7 * (1 + k % 5)) for k in range(4 * repeat)]   # <= 0.13 mm
+    row = {"nb": lat.n_panels}
+    exact = _solver(lat, wake_rows)
+    row["nw"] = sum(w.rows * w.n for w in exact.wakes)
+    shift = iter(range(1, repeat + 1))
+    row["rigid"] = _median_ms(lambda: exact.step(
+        lat.transformed(np.eye(3), [0.0, 0.0, 1e-3 * next(shift)])), repeat)
+    it = iter(bent)
+    row["flex"] = _median_ms(lambda: exact.step(next(it)), repeat)
+    row["fsi"] = _median_ms(lambda: exact.solve(next(it)), repeat)
+    last = next(it)
+    exact.solve(last)
+    row["same"] = _median_ms(lambda: exact.solve(last), repeat)
+    for key, kw in (("fsi_1mm", dict(wake_reuse_tol=1e-3)),
+                    ("grad", dict(wake_reuse_tol=0.05, far_wake_gradient=True)),
+                    ("grad_aic", dict(wake_reuse_tol=0.05, far_wake_gradient=True,
+                                      aic_reuse_tol=2e-3))):
+        s = _solver(lat, wake_rows, **kw)
         it = iter(bent)
-        if tol == 0.0:
-            row.append(sum(w.rows * w.n for w in solver.wakes))
-            shift = iter(range(1, repeat + 1))
-            row.append(_median_ms(lambda: solver.step(
-                lat.transformed(np.eye(3), [0.0, 0.0, 1e-3 * next(shift)])), repeat))
-            row.append(_median_ms(lambda: solver.step(next(it)), repeat))
-        row.append(_median_ms(lambda: solver.solve(next(it)), repeat))
-        if tol == 0.0:
-            last = next(it)
-            solver.solve(last)
-            row.append(_median_ms(lambda: solver.solve(last), repeat))
-    nb, nw, rigid, flex, fsi, same, fsi_reuse = row
-    return nb, nw, rigid, flex, fsi, fsi_reuse, same
+        if key == "grad":
+            row["step_grad"] = _median_ms(lambda: s.step(next(it)), repeat)
+        s.step(next(it))
+        row[key] = _median_ms(lambda: s.solve(next(it)), repeat)
+    return row
+
+
+def bookkeeping(repeat):
+    """ms to build the HALE Lattice from grids with 3 deflected controls + its geometry, and
+    for station_loads of all surfaces."""
+    from gustenv.aero import ControlSurface
+    from gustenv.aero.control import deflect_grids
+    lat = hale_lattice()
+    controls = [ControlSurface("ail_r", "wing_right", 2, (12, 16)),
+                ControlSurface("ail_l", "wing_left", 2, (12, 16)),
+                ControlSurface("elev", "tail_right", 2)]
+    defl = {"ail_r": (0.05, 0.1), "ail_l": (-0.05, -0.1), "elev": (0.02, 0.0)}
+
+    def build():
+        grids = {s.name: (s.vertices.copy(), s.velocities.copy()) for s in lat.surfaces}
+        deflect_grids(grids, controls, defl)
+        new = Lattice([Surface(n, p, v) for n, (p, v) in grids.items()])
+        new.geometry
+        return new
+
+    t_build = _median_ms(build, 20 * repeat)
+    solver = _solver(lat, 20)
+    res = solver.solve(build())
+    t_loads = _median_ms(lambda: [res.station_loads(s.name) for s in lat.surfaces],
+                         20 * repeat)
+    return t_build, t_loads
 
 
 def main():
@@ -112,13 +157,20 @@ def main():
     args = ap.parse_args()
     print(f"machine: {machine()} (shared with other jobs while measured); one BLAS thread")
     bench(1, 5, 2)                          # compile / warm caches
-    print(f"{'bound':>6} {'wake':>6} {'step rigid':>11} {'step flex':>10} {'FSI iter':>9} "
-          f"{'FSI iter 1 mm':>14} {'re-solve':>9}   [ms]")
+    cols = [("step rigid", "rigid"), ("step flex", "flex"), ("FSI iter", "fsi"),
+            ("FSI iter 1 mm", "fsi_1mm"), ("step grad", "step_grad"),
+            ("FSI iter grad", "grad"), ("FSI iter grad+AIC", "grad_aic"),
+            ("re-solve", "same")]
+    print(f"{'bound':>6} {'wake':>6} " + " ".join(f"{c:>{max(len(c), 6)}}" for c, _ in cols)
+          + "   [ms]")
     for scale, rows in ((1, 20), (1, 40), (2, 20), (2, 40), (4, 20)):
-        nb, nw, *t = bench(scale, rows, args.repeat)
+        r = bench(scale, rows, args.repeat)
         tag = "  <- HALE" if (scale, rows) == (1, 20) else ""
-        print(f"{nb:6d} {nw:6d} {t[0]:11.2f} {t[1]:10.2f} {t[2]:9.2f} {t[3]:14.2f} "
-              f"{t[4]:9.2f}{tag}")
+        print(f"{r['nb']:6d} {r['nw']:6d} "
+              + " ".join(f"{r[k]:{max(len(c), 6)}.2f}" for c, k in cols) + tag)
+    t_build, t_loads = bookkeeping(args.repeat)
+    print(f"\nHALE bookkeeping per sub-iteration [ms]: Lattice from grids + 3 deflections + "
+          f"geometry {t_build:.3f}; station_loads (5 surfaces) {t_loads:.3f}")
 
 
 if __name__ == "__main__":

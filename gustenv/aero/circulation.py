@@ -116,6 +116,7 @@ class BoundSystem:
         self._lu = None
         self._bvel = None            # (nf * 3, nb) velocity matrix and the frame it is in
         self._bvel_rot = None
+        self._last_aic = None        # (ring vertices, AIC) of the last unsteady assembly
         self.assemblies = 0
 
     def _rigid_match(self, verts: np.ndarray):
@@ -139,6 +140,10 @@ class BoundSystem:
     def _assemble(self, lattice: Lattice, strip):
         g = lattice.geometry
         nb = lattice.n_panels
+        last = self._last_aic
+        if (strip is None and last is not None and last[0].shape == g.ring_verts.shape
+                and np.array_equal(last[0], g.ring_verts)):
+            return last[1]                  # the same geometry as the last assembly
         self.assemblies += 1
         aic = np.empty((nb, nb))
         hit = _kernels.grid_normalwash(g.colloc, g.normals, g.ring_verts, g.grid_off,
@@ -150,6 +155,9 @@ class BoundSystem:
             sa, sb, rp, rm = wake_strip_segments(lattice, *strip)
             _kernels.normalwash_matrix(g.colloc, g.normals, _cm(sa), _cm(sb), rp, rm, self.core,
                                        self.rc4, aic)
+            self._last_aic = None
+        else:
+            self._last_aic = (g.ring_verts.copy(), aic)
         return aic
 
     def _factor(self, aic, lattice: Lattice, strip):
