@@ -16,6 +16,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 from scipy.sparse.linalg import splu
 
 from gustenv.structure import _kernels as K
+from gustenv.structure import _tangent as KT
 from gustenv.structure._treelu import TreeLU, TreePattern
 from gustenv.structure.beam import Beam
 from gustenv.structure.rotations import crv_from_quat, rotmat
@@ -178,6 +179,7 @@ class Assembler:
         q = np.zeros((nn, 4))
         q[:, 0] = 1.0
         self._zero_presc = tuple(a.astype(complex) for a in (b.nodes, q, z3, z3, z3, z3))
+        self._zero_presc_real = (b.nodes.copy(), q, z3, z3, z3, z3)
         self.lref = max(float(np.ptp(b.nodes, axis=0).max()), 1e-300)
 
     def _setup_banded(self, rows: np.ndarray, cols: np.ndarray, gmap: np.ndarray) -> None:
@@ -222,31 +224,50 @@ class Assembler:
 
     def evaluate(self, base: BeamState, inc: np.ndarray, loads: Loads, mode: int,
                  dt: float = 1.0, beta: float = 0.25, gamma: float = 0.5,
-                 prescribed_state: tuple | None = None, want_jac: bool = True):
+                 prescribed_state: tuple | None = None, want_jac: bool = True,
+                 reference: bool = False):
         """Residual on all DOFs (n_nodes*6,) and the free-DOF tangent (or None).
 
-        ``loads`` must be resolved. Dead nodal loads are subtracted here; the kernel handles
-        gravity, distributed and follower loads. ``prescribed_state`` is the tuple
+        ``loads`` must be resolved. ``prescribed_state`` is the tuple
         ``(pos, quat, vel, acc, omega_spatial, alpha_spatial)`` (n_nodes rows) used for the
         prescribed nodes; default: the reference state at rest. ``want_jac="lu"`` returns the
         factorised tangent instead of the sparse matrix (:class:`~gustenv.structure._treelu.
         TreeLU` when the elements form a tree, else :class:`BandedLU` when the reordered
         half-bandwidth is <= 48, else :class:`SparseLU`).
+
+        The residual is evaluated in real arithmetic and the tangent analytically
+        (:mod:`~gustenv.structure._tangent`, 0.05 ms / 0.2 ms for the HALE); ``reference=True``
+        uses the complex-step kernels of :mod:`~gustenv.structure._kernels` instead (the
+        reference the tests compare against; ~5x slower).
         """
         b = self.beam
-        ps = self._zero_presc if prescribed_state is None else \
-            tuple(np.asarray(a, dtype=complex) for a in prescribed_state)
-        grav = loads.gravity
-        nfol = loads.follower
-        r, jel, jnode = K.assemble(
-            base.pos, base.quat, base.vel, base.acc, base.omega, base.alpha,
-            np.ascontiguousarray(inc.reshape(-1, 6)), self.presc,
-            ps[0], ps[1], ps[2], ps[3], ps[4], ps[5],
-            b.elements, b._q0, b._jk, b._eps0, b.stiffness, b._jm, b._sec_m, b._sec_c,
-            b._sec_j, grav, loads.distributed_dead, loads.distributed_follower,
-            b._lm, b._lc, b._lj, nfol, self.nflag | np.any(nfol != 0, axis=1),
-            mode, float(dt), float(beta), float(gamma), want_jac)
-        r -= loads.dead.ravel()
+        inc = inc.reshape(-1, 6)
+        if not inc.flags.c_contiguous:
+            inc = np.ascontiguousarray(inc)
+        if reference:
+            ps = self._zero_presc if prescribed_state is None else \
+                tuple(np.asarray(a, dtype=complex) for a in prescribed_state)
+            nfol = loads.follower
+            r, jel, jnode = K.assemble(
+                base.pos, base.quat, base.vel, base.acc, base.omega, base.alpha, inc,
+                self.presc, ps[0], ps[1], ps[2], ps[3], ps[4], ps[5],
+                b.elements, b._q0, b._jk, b._eps0, b.stiffness, b._jm, b._sec_m, b._sec_c,
+                b._sec_j, loads.gravity, loads.distributed_dead, loads.distributed_follower,
+                b._lm, b._lc, b._lj, nfol, self.nflag | np.any(nfol != 0, axis=1),
+                mode, float(dt), float(beta), float(gamma), bool(want_jac))
+            r -= loads.dead.ravel()
+        else:
+            ps = self._zero_presc_real if prescribed_state is None else \
+                tuple(np.asarray(a, dtype=float) for a in prescribed_state)
+            r, jel, jnode = KT.assemble(
+                base.pos, base.quat, base.vel, base.acc, base.omega, base.alpha, inc,
+                self.presc, ps[0], ps[1], ps[3], ps[4], ps[5],
+                b.elements, b._q0, b._jk, b._eps0, b.stiffness, b._jm, b._sec_m, b._sec_c,
+                b._sec_j, loads.gravity, loads.distributed_dead, loads.distributed_follower,
+                loads.dead, b._lm, b._lc, b._lj, loads.follower, self.nflag,
+                mode, float(dt), float(beta), float(gamma), bool(want_jac))
+        if not want_jac:
+            return r, None
         if want_jac == "lu":
             # fill-free block LU when the elements form a tree (all aircraft here): 0.06 ms
             # for the HALE, against 0.58 ms LAPACK banded (half-bandwidth 41)
@@ -258,7 +279,7 @@ class Assembler:
             if self.kl <= 48:
                 return r, self.banded_lu(jel, jnode)
             return r, SparseLU(self.sparse(jel, jnode))
-        return r, (self.sparse(jel, jnode) if want_jac else None)
+        return r, self.sparse(jel, jnode)
 
 
 class BandedLU:

@@ -32,10 +32,12 @@ def test_rotations_against_scipy():
             np.testing.assert_allclose([W[2, 1], W[0, 2], W[1, 0]], T[:, k], atol=1e-8)
 
 
-def _curved_beam(clamped=(0,)):
-    """A 2-element curved, twisted beam with CG offset, anisotropic inertia and a lumped mass."""
+def _curved_beam(clamped=(0,), curved=True):
+    """A 2-element curved, twisted beam with CG offset, anisotropic inertia and a lumped mass
+    (``curved=False``: the same straight)."""
     s = np.linspace(0, 1, 5)
-    nodes = np.column_stack([np.sin(s), 1 - np.cos(s), 0.2 * s**2])
+    nodes = np.column_stack([np.sin(s), 1 - np.cos(s), 0.2 * s**2]) if curved else \
+        np.column_stack([s, 0 * s, 0 * s])
     C = np.diag([50.0, 40.0, 30.0, 2.0, 3.0, 4.0])
     C[1, 3] = C[3, 1] = 1.0
     M = section_mass(1.3, [0.2, 0.1, 0.15], cg=[0.0, 0.05, -0.02])
@@ -190,3 +192,53 @@ def test_apply_increment_matches_numpy_reference():
     np.testing.assert_allclose(al, b, rtol=1e-12, atol=1e-12 * np.abs(b).max())
     np.testing.assert_allclose(om, omb + dt * ((1 - ga) * alb + ga * b), rtol=1e-12,
                                atol=1e-12 * np.abs(om).max())
+
+
+def _both(asm, *args, **kw):
+    """Residual and dense free-DOF tangent from the real/analytic kernels and from the
+    complex-step reference kernels."""
+    r, jac = asm.evaluate(*args, **kw)
+    r_ref, jac_ref = asm.evaluate(*args, reference=True, **kw)
+    return r, jac.toarray(), r_ref, jac_ref.toarray()
+
+
+@pytest.mark.parametrize("case", ["dynamic-free", "dynamic-prescribed", "static", "mass"])
+@pytest.mark.parametrize("amp", [0.003, 0.3, 1.0])
+def test_analytic_tangent_matches_complex_step(case, amp):
+    """The analytic consistent tangent (``_tangent``) equals the complex-step tangent of the
+    reference kernels (exact to round-off there) to 1e-11 of the largest entry, and the
+    real-arithmetic residual equals the complex one to 1e-12 relative, at strongly deformed
+    states (nodal rotations ~amp rad, large increments), rotating and accelerating (random
+    velocities, angular velocities and accelerations, Newmark dt = 0.1, beta = 0.3), with
+    every load type: dead and follower nodal loads, dead and follower distributed loads,
+    gravity on an offset CG, a lumped mass with offset and inertia; free beam, a beam with
+    a prescribed moving node, a static evaluation and the mass-matrix mode. ``amp = 0.003``
+    uses a straight beam, so that the small-angle series branches are taken."""
+    beam = _curved_beam((), curved=amp > 0.01)
+    rng = np.random.default_rng(11)
+    st = _random_state(beam, rng, amp=amp)
+    nn, ne = beam.n_nodes, beam.n_elements
+    lo = Loads(dead=rng.normal(size=(nn, 6)), follower=rng.normal(size=(nn, 6)),
+               distributed_dead=rng.normal(size=(ne, 6)),
+               distributed_follower=rng.normal(size=(ne, 6)),
+               gravity=[0.3, -1.0, -9.81]).resolved(beam)
+    presc = (0,) if case == "dynamic-prescribed" else ()
+    asm = Assembler(beam, presc)
+    inc = rng.normal(size=6 * nn) * 0.2 * amp
+    flags = {"dynamic-free": K.STIFF | K.INERTIA | K.EXTERNAL | K.DYNAMIC,
+             "dynamic-prescribed": K.STIFF | K.INERTIA | K.EXTERNAL | K.DYNAMIC,
+             "static": K.STIFF | K.EXTERNAL | K.INERTIA,
+             "mass": K.INERTIA | K.MASSMODE}[case]
+    kw = dict(dt=0.1, beta=0.3, gamma=0.6)
+    if presc:
+        q = np.array([quat_from_crv(rng.normal(size=3)) for _ in range(nn)])
+        kw["prescribed_state"] = (st.pos + 0.1, q, rng.normal(size=(nn, 3)),
+                                  rng.normal(size=(nn, 3)), rng.normal(size=(nn, 3)),
+                                  rng.normal(size=(nn, 3)))
+    r, J, r_ref, J_ref = _both(asm, st, inc, lo, flags, **kw)
+    np.testing.assert_allclose(r, r_ref, rtol=1e-12, atol=1e-12 * np.abs(r_ref).max())
+    scale = np.abs(J_ref).max()
+    assert scale > 0.1
+    assert np.abs(J - J_ref).max() < 1e-11 * scale
+    if case != "mass":
+        assert np.abs(J_ref - J_ref.T).max() > 1e-3 * scale  # non-symmetric terms present
