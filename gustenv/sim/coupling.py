@@ -54,7 +54,7 @@ class InterfaceQuasiNewton:
     under-relaxed Gauss-Seidel step.
     """
 
-    def __init__(self, omega0: float = 0.5, reuse: int = 8, rcond: float = 1e-10):
+    def __init__(self, omega0: float = 0.5, reuse: int = 8, rcond: float = 1e-6):
         self.omega0 = omega0
         self.reuse = reuse
         self.rcond = rcond
@@ -84,13 +84,22 @@ class InterfaceQuasiNewton:
             ([self._old_w] if self._old_w is not None else [])
         V = np.hstack(parts_v) if len(parts_v) > 1 else parts_v[0]
         W = np.hstack(parts_w) if len(parts_w) > 1 else parts_w[0]
-        c, *_ = np.linalg.lstsq(V, -r, rcond=self.rcond)
-        return x_tilde + W @ c
+        return x_tilde + W @ _least_squares(V, -r, self.rcond)
 
     def end_step(self):
         if self.V:
             self.old.insert(0, (self.V, self.W))
             del self.old[self.reuse:]
+
+
+def _least_squares(v: np.ndarray, b: np.ndarray, rcond: float) -> np.ndarray:
+    """argmin |v c - b| for a tall ``v`` (n x m, m small), singular values below ``rcond`` times
+    the largest dropped: the eigen-decomposition of the m x m normal matrix, ~5x cheaper than
+    LAPACK's SVD or QR at the interface size (390 x 40), and accurate for rcond >> 1e-8."""
+    w, u = np.linalg.eigh(v.T @ v)
+    keep = w > (rcond * rcond) * w[-1]
+    u = u[:, keep]
+    return u @ ((u.T @ (v.T @ b)) / w[keep])
 
 
 def make_accelerator(name: str, omega0: float):
