@@ -17,6 +17,7 @@ Run:  python benchmarks/bench_structure.py
 
 from __future__ import annotations
 
+import inspect
 import os
 import platform
 import time
@@ -177,6 +178,7 @@ def bench_pieces(beam: Beam, f: np.ndarray, dt: float = 0.025, repeat: int = 400
     args = (st, inc, lo, mode, dt, integ.beta, integ.gamma, None)
     _, lu = asm.evaluate(*args, want_jac="lu")
     rhs = np.ones(asm.n_free)
+    has_ref = "reference" in inspect.signature(asm.evaluate).parameters
 
     def med(fn):
         fn()
@@ -189,6 +191,12 @@ def bench_pieces(beam: Beam, f: np.ndarray, dt: float = 0.025, repeat: int = 400
     out = {"residual (evaluate)": med(lambda: asm.evaluate(*args, want_jac=False)),
            "residual + tangent + factorisation (evaluate 'lu')":
                med(lambda: asm.evaluate(*args, want_jac="lu")),
+           "residual (evaluate, complex-step reference kernels)":
+               med(lambda: asm.evaluate(*args, want_jac=False, reference=True))
+           if has_ref else float("nan"),
+           "residual + tangent + factorisation (complex-step reference)":
+               med(lambda: asm.evaluate(*args, want_jac="lu", reference=True))
+           if has_ref else float("nan"),
            "back-substitution": med(lambda: lu.solve(rhs)),
            "state update (increment -> BeamState)":
                med(lambda: integ._state_from_increment(st, inc, dt, None))

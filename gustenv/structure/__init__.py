@@ -1,7 +1,8 @@
 """Geometrically-exact nonlinear beam (GEBT): data, statics, section loads, modes, dynamics.
 
 Quadratic 3-node elements, nodal positions and rotations (unit quaternions, CRV increments),
-objective interpolation of rotations, consistent complex-step tangents, numba kernels.
+objective interpolation of rotations, exact consistent tangents (analytic, checked against
+complex step), numba kernels.
 
 Quick start (a cantilever with a tip load)::
 
@@ -14,8 +15,9 @@ Quick start (a cantilever with a tip load)::
     sol = solve_static(beam, Loads(dead=tip))
     sol.state.pos[-1, 2]                                          # ~ P L^3 / (3 EI)
 
-Modules: ``beam`` (data), ``rotations`` (quaternion/CRV algebra), ``_kernels``/``_fastmath``
-(numba element kernels), ``assembly`` (states, loads, sparse/banded assembly), ``statics``,
+Modules: ``beam`` (data), ``rotations`` (quaternion/CRV algebra), ``_tangent`` (numba
+residual and analytic tangent, real arithmetic: the solvers' kernels), ``_kernels``/``_fastmath``
+(complex-step element kernels: the reference, and the strain/load helpers), ``assembly`` (states, loads, sparse/banded assembly), ``statics``,
 ``loads`` (section loads in B), ``modal``, ``dynamics`` (Newmark, free flight),
 ``invariants`` (energy, momenta).
 """

@@ -20,9 +20,12 @@ Residual (per node, 6 rows: 3 forces, 3 spatial moments [N, N m]):
 ``r = f_internal + f_inertia - f_external``.
 
 The unknown increments of a solve are ``dx_i`` and material rotation increments ``theta_i``
-(``R_i = R_i^base exp(theta_i)``). The tangent ``dr/d(dx, theta)`` is computed by complex step
-on the element residual (exact to round-off), so every nonlinearity -- geometric stiffness,
-follower loads, gravity with a CG offset, gyroscopic and Newmark terms -- is included.
+(``R_i = R_i^base exp(theta_i)``). The tangent ``dr/d(dx, theta)`` is computed here by complex
+step on the element residual (exact to round-off), so every nonlinearity -- geometric
+stiffness, follower loads, gravity with a CG offset, gyroscopic and Newmark terms -- is
+included. The solvers use the real-arithmetic residual and analytic tangent of
+:mod:`gustenv.structure._tangent` (~5x faster); :func:`assemble` here is the reference they
+are tested against (``Assembler.evaluate(..., reference=True)``).
 
 All arrays are flat float64 / int64 (complex128 only internally). Shapes are given per function.
 """
