@@ -74,7 +74,7 @@ def check_panels(P, area_rtol):
 
 @njit(**_OPTS)
 def ring_geometry(P, V, vert_off, rows, cols, ring_off, R, RV, colloc, cvel, normals, area,
-                  centroid):
+                  centroid, ia, ib, seg_a, seg_b, seg_vel):
     """Quarter-chord ring grids, collocation points, normals, areas and centroids.
 
     Parameters
@@ -90,6 +90,10 @@ def ring_geometry(P, V, vert_off, rows, cols, ring_off, R, RV, colloc, cvel, nor
         Out: 3/4-chord mid-span points, their velocity, unit normals
         ``(P[i+1,j+1] − P[i,j]) × (P[i,j+1] − P[i+1,j])`` normalised, ring centroids and
         panel areas.
+    ia, ib : (ns,) int64
+        Start and end ring vertex of every segment.
+    seg_a, seg_b, seg_vel : (ns, 3) float64
+        Out: segment ends ``R[ia]``, ``R[ib]`` and the mean of their velocities.
     """
     for g in range(rows.shape[0]):
         m = rows[g]
@@ -131,6 +135,13 @@ def ring_geometry(P, V, vert_off, rows, cols, ring_off, R, RV, colloc, cvel, nor
                 normals[r, 0] = nx / nn
                 normals[r, 1] = ny / nn
                 normals[r, 2] = nz / nn
+    for s in range(ia.shape[0]):
+        a = ia[s]
+        b = ib[s]
+        for c in range(3):
+            seg_a[s, c] = R[a, c]
+            seg_b[s, c] = R[b, c]
+            seg_vel[s, c] = 0.5 * (RV[a, c] + RV[b, c])
 
 
 def segment_topology(shapes: tuple) -> dict:

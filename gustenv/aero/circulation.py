@@ -124,18 +124,32 @@ class BoundSystem:
         ref = self._ref
         if self.reuse_tol is None or ref is None or ref.shape != verts.shape:
             return None
-        y = verts - verts.mean(axis=0)
         extent = float(np.abs(ref).max())
         tol = max(self.reuse_tol, 1e-12 * extent)
-        # necessary condition, O(n): a rigid motion keeps every distance from the centroid
+        # necessary conditions first: a rigid motion keeps the distances between a few
+        # spread-out vertices (O(1)), then every distance from the centroid (O(n))
+        k = self._probe
+        p = verts[k]
+        d = p[:, None, :] - p[None, :, :]
+        if np.abs(np.sqrt(np.einsum("ijk,ijk->ij", d, d)) - self._probe_d).max() > 2.0 * tol:
+            return None
+        y = verts - verts.mean(axis=0)
         if np.abs(np.sqrt(np.einsum("ij,ij->i", y, y)) - self._ref_r).max() > 2.0 * tol:
             return None
         u, _, vt = np.linalg.svd(ref.T @ y)
-        d = np.sign(np.linalg.det(vt.T @ u.T))
-        rot = vt.T @ np.diag([1.0, 1.0, d]) @ u.T
+        det = np.sign(np.linalg.det(vt.T @ u.T))
+        rot = vt.T @ np.diag([1.0, 1.0, det]) @ u.T
         if np.abs(ref @ rot.T - y).max() <= tol:
             return rot
         return None
+
+    def _set_reference(self, verts: np.ndarray):
+        y = verts - verts.mean(axis=0)
+        self._ref, self._ref_r = y, np.sqrt(np.einsum("ij,ij->i", y, y))
+        self._probe = np.unique(np.linspace(0, verts.shape[0] - 1, 8).astype(np.int64))
+        p = verts[self._probe]
+        d = p[:, None, :] - p[None, :, :]
+        self._probe_d = np.sqrt(np.einsum("ijk,ijk->ij", d, d))
 
     def _assemble(self, lattice: Lattice, strip):
         g = lattice.geometry
@@ -172,9 +186,8 @@ class BoundSystem:
         if strip is not None:
             self._ref, self._ref_r, self._lu = None, None, None
         else:
-            verts = lattice.geometry.ring_verts.T
-            y = verts - verts.mean(axis=0)
-            self._ref, self._ref_r, self._lu = y, np.sqrt(np.einsum("ij,ij->i", y, y)), lu
+            self._set_reference(lattice.geometry.ring_verts.T)
+            self._lu = lu
             if self.reuse_tol:
                 self._bvel, self._bvel_rot = self._velocity_matrix(lattice), np.eye(3)
         return lu

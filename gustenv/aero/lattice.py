@@ -444,9 +444,11 @@ class Lattice:
         RV = np.empty_like(P)
         colloc, cvel, normals, cent = (np.empty((nb, 3)) for _ in range(4))
         area = np.empty(nb)
-        _geometry.ring_geometry(P, V, top["vert_off"], top["rows"], top["cols"],
-                                self.offsets[:-1], R, RV, colloc, cvel, normals, area, cent)
         ia, ib = top["ia"], top["ib"]
+        seg_a, seg_b, seg_vel = (np.empty((ia.shape[0], 3)) for _ in range(3))
+        _geometry.ring_geometry(P, V, top["vert_off"], top["rows"], top["cols"],
+                                self.offsets[:-1], R, RV, colloc, cvel, normals, area, cent,
+                                ia, ib, seg_a, seg_b, seg_vel)
         rings, ring_vel = [], []
         for k, s in enumerate(self.surfaces):
             o, shp = int(top["vert_off"][k]), s.vertices.shape
@@ -455,7 +457,7 @@ class Lattice:
         return LatticeGeometry(
             offsets=self.offsets, rings=rings, ring_vel=ring_vel,
             colloc=colloc, normals=normals, colloc_vel=cvel, centroid=cent, area=area,
-            seg_a=R[ia], seg_b=R[ib], seg_vel=0.5 * (RV[ia] + RV[ib]),
+            seg_a=seg_a, seg_b=seg_b, seg_vel=seg_vel,
             ring_p=top["rp"], ring_m=top["rm"], trailing=top["tr"],
             seg_surface=top["ss"], seg_row=top["sr"], seg_col=top["sc"],
             seg_spanwise=top["sp"], te_rings=top["te"],
