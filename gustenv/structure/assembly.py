@@ -7,6 +7,7 @@ Residual rows: nodal forces [N] and spatial moments [N m].
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,7 +29,9 @@ def _array(a, shape, name):
     arr = np.asarray(a, dtype=float)
     if arr.shape != shape:
         raise ValueError(f"{name} must have shape {shape}; got {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    # the sum is finite when every entry is (a cheap test: loads are resolved per FSI
+    # iteration); an overflowing sum of finite entries falls through to the exact check
+    if not math.isfinite(arr.sum()) and not np.all(np.isfinite(arr)):
         idx = np.argwhere(~np.isfinite(arr))[0]
         raise ValueError(f"{name} has a non-finite value at index {tuple(int(i) for i in idx)}"
                          f" (row = node or element)")
