@@ -17,7 +17,10 @@ request, the exact linearisation in all 18 element directions at once:
   directions of an element are carried as the columns of (3, 9) arrays through the element
   residual (forward mode, vectorised over directions).
 
-Arrays: flat float64 / int64; shapes per function. No allocation inside the element loop.
+Arrays: flat float64 / int64; shapes per function. No allocation inside the element loop;
+:func:`element` is inlined into :func:`assemble` (residual 20 % faster, compilation ~4 s
+longer, once: ``cache=True``). After editing :mod:`_fastmath` touch this file (numba's cache
+does not see changes of called functions in other modules).
 """
 
 from __future__ import annotations
@@ -243,7 +246,7 @@ def _zero(a):
             a[i, k] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def element(xs, qs, acs, ws, als, sp, wd, ad, q0e, jk, eps0, cmat, jm, msec_m, msec_c, msec_j,
             grav, fdead, ffol, mode, has_ext, c1, want_jac, r, jt, wk):
     """Residual (18,) of one element into ``r`` and, with ``want_jac``, its tangent (18, 18)
