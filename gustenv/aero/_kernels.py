@@ -440,10 +440,12 @@ def grid_velocity_gradient(targets, verts, vert_off, rows, cols, g_span, g_chord
     """Velocity and its gradient induced by vortex-lattice grids (layout and core as
     :func:`grid_induced_velocity`).
 
-    For a segment with ``v = k(p) (r1 × r2)``, ``r1 = p − a``, ``r2 = p − b``, the gradient is
-    ``∂v_i/∂p_j = (r1 × r2)_i ∂k/∂p_j + k ε_ijl (b − a)... `` written out in the code: the
-    cross product changes as ``(r1 − r2) × dp`` and ``∂k/∂p`` is a combination of r1 and r2
-    (no extra division per segment: one reciprocal per vertex). Inside the core both are zero.
+    For a segment a→b with ``v = k (r1 × r2)``, ``r1 = p − a``, ``r2 = p − b``: the cross
+    product changes as ``d(r1 × r2) = (r1 − r2) × dp`` and, with ``k = Γ/(4π) N / (P D)``,
+    ``N = |r1| + |r2|``, ``P = |r1||r2|``, ``D = P + r1·r2``, ``∇k = Γ/(4π) (α1 r1 + α2 r2)/(P D)``
+    with ``α_i = 1/|r_i| − N/|r_i|² − N P (|r_j|/|r_i| + 1)/(P D)`` — no division beyond one
+    reciprocal per vertex. The smooth core's factor f(|r1 × r2|²) is differentiated alike.
+    Inside the core both are zero.
 
     Parameters
     ----------
@@ -454,38 +456,41 @@ def grid_velocity_gradient(targets, verts, vert_off, rows, cols, g_span, g_chord
     out_grad : (nt, 3, 3) float64
         ``out_grad[t, i, j] = ∂v_i/∂p_j`` [1/s], added to in place.
     """
+    if rc4 > 0.0:
+        _gradient_smooth(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4,
+                         out, out_grad)
+    else:
+        _gradient_hard(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out,
+                       out_grad)
+
+
+@njit(**_OPTS)
+def _gradient_hard(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out, out_grad):
+    """:func:`grid_velocity_gradient` with the hard cut-off only (no branch in the loop)."""
     nt = targets.shape[0]
     nv = verts.shape[1]
+    ng = rows.shape[0]
     core2 = core * core
     vx = verts[0]
     vy = verts[1]
     vz = verts[2]
+    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
+    # segment families: all spanwise (a → a+1) in one run, then each grid's chordwise
+    los = np.empty(ng + 1, dtype=np.int64)
+    his = np.empty(ng + 1, dtype=np.int64)
+    sts = np.empty(ng + 1, dtype=np.int64)
+    los[0] = 0
+    his[0] = nv - 1
+    sts[0] = 1
+    for g in range(ng):
+        los[g + 1] = vert_off[g]
+        his[g + 1] = vert_off[g] + rows[g] * (cols[g] + 1)
+        sts[g + 1] = cols[g] + 1
     rx = np.empty(nv)
     ry = np.empty(nv)
     rz = np.empty(nv)
     rn = np.empty(nv)
     ri = np.empty(nv)
-    nseg = nv - 1
-    for g in range(rows.shape[0]):
-        nseg += rows[g] * (cols[g] + 1)
-    sa = np.empty(nseg, dtype=np.int64)
-    sb = np.empty(nseg, dtype=np.int64)
-    sg = np.empty(nseg)
-    q = 0
-    for a in range(nv - 1):
-        if g_span[a] != 0.0:
-            sa[q] = a
-            sb[q] = a + 1
-            sg[q] = g_span[a]
-            q += 1
-    for g in range(rows.shape[0]):
-        st = cols[g] + 1
-        for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-            if g_chord[a] != 0.0:
-                sa[q] = a
-                sb[q] = a + st
-                sg[q] = g_chord[a]
-                q += 1
     for t in range(nt):
         px = targets[t, 0]
         py = targets[t, 1]
@@ -512,66 +517,178 @@ def grid_velocity_gradient(targets, verts, vert_off, rows, cols, g_span, g_chord
         j20 = 0.0
         j21 = 0.0
         j22 = 0.0
-        for s in range(q):
-            a = sa[s]
-            b = sb[s]
-            r1x = rx[a]
-            r1y = ry[a]
-            r1z = rz[a]
-            r2x = rx[b]
-            r2y = ry[b]
-            r2z = rz[b]
-            n1 = rn[a]
-            n2 = rn[b]
-            i1 = ri[a]
-            i2 = ri[b]
-            cx = r1y * r2z - r1z * r2y
-            cy = r1z * r2x - r1x * r2z
-            cz = r1x * r2y - r1y * r2x
-            c2 = cx * cx + cy * cy + cz * cz
-            dx = r1x - r2x
-            dy = r1y - r2y
-            dz = r1z - r2z
-            l2 = dx * dx + dy * dy + dz * dz
-            ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-            pp = n1 * n2
-            dd = pp + r1x * r2x + r1y * r2y + r1z * r2z
-            q0 = ok / (ok * pp * dd + (1.0 - ok))
-            nsum = n1 + n2
-            gam = sg[s] * _INV_4PI
-            k = gam * nsum * q0
-            # dk/dp = gam q0 (al1 r1 + al2 r2)
-            e = nsum * pp * q0
-            al1 = gam * q0 * (i1 - nsum * i1 * i1 - e * (n2 * i1 + 1.0))
-            al2 = gam * q0 * (i2 - nsum * i2 * i2 - e * (n1 * i2 + 1.0))
-            gx = al1 * r1x + al2 * r2x
-            gy = al1 * r1y + al2 * r2y
-            gz = al1 * r1z + al2 * r2z
-            if rc4 > 0.0:
+        for f in range(ng + 1):
+            st = sts[f]
+            l2s = ls if f == 0 else lc
+            gam = g_span if f == 0 else g_chord
+            for a in range(los[f], his[f]):
+                b = a + st
+                r1x = rx[a]
+                r1y = ry[a]
+                r1z = rz[a]
+                r2x = rx[b]
+                r2y = ry[b]
+                r2z = rz[b]
+                n1 = rn[a]
+                n2 = rn[b]
+                i1 = ri[a]
+                i2 = ri[b]
+                l2 = l2s[a]
+                cx = r1y * r2z - r1z * r2y
+                cy = r1z * r2x - r1x * r2z
+                cz = r1x * r2y - r1y * r2x
+                c2 = cx * cx + cy * cy + cz * cz
+                ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
+                pp = n1 * n2
+                dd = pp + r1x * r2x + r1y * r2y + r1z * r2z
+                q0 = ok / (ok * pp * dd + (1.0 - ok))
+                nsum = n1 + n2
+                w = gam[a] * _INV_4PI * q0
+                k = w * nsum
+                e = nsum * pp * q0
+                al1 = w * (i1 - nsum * i1 * i1 - e * (n2 * i1 + 1.0))
+                al2 = w * (i2 - nsum * i2 * i2 - e * (n1 * i2 + 1.0))
+                gx = al1 * r1x + al2 * r2x
+                gy = al1 * r1y + al2 * r2y
+                gz = al1 * r1z + al2 * r2z
+                dx = r1x - r2x
+                dy = r1y - r2y
+                dz = r1z - r2z
+                ux += k * cx
+                uy += k * cy
+                uz += k * cz
+                j00 += cx * gx
+                j01 += cx * gy - k * dz
+                j02 += cx * gz + k * dy
+                j10 += cy * gx + k * dz
+                j11 += cy * gy
+                j12 += cy * gz - k * dx
+                j20 += cz * gx - k * dy
+                j21 += cz * gy + k * dx
+                j22 += cz * gz
+        out[t, 0] += ux
+        out[t, 1] += uy
+        out[t, 2] += uz
+        out_grad[t, 0, 0] += j00
+        out_grad[t, 0, 1] += j01
+        out_grad[t, 0, 2] += j02
+        out_grad[t, 1, 0] += j10
+        out_grad[t, 1, 1] += j11
+        out_grad[t, 1, 2] += j12
+        out_grad[t, 2, 0] += j20
+        out_grad[t, 2, 1] += j21
+        out_grad[t, 2, 2] += j22
+
+
+@njit(**_OPTS)
+def _gradient_smooth(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out, out_grad):
+    """:func:`grid_velocity_gradient` with the smooth core (rc4 > 0)."""
+    nt = targets.shape[0]
+    nv = verts.shape[1]
+    ng = rows.shape[0]
+    core2 = core * core
+    vx = verts[0]
+    vy = verts[1]
+    vz = verts[2]
+    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
+    # segment families: all spanwise (a → a+1) in one run, then each grid's chordwise
+    los = np.empty(ng + 1, dtype=np.int64)
+    his = np.empty(ng + 1, dtype=np.int64)
+    sts = np.empty(ng + 1, dtype=np.int64)
+    los[0] = 0
+    his[0] = nv - 1
+    sts[0] = 1
+    for g in range(ng):
+        los[g + 1] = vert_off[g]
+        his[g + 1] = vert_off[g] + rows[g] * (cols[g] + 1)
+        sts[g + 1] = cols[g] + 1
+    rx = np.empty(nv)
+    ry = np.empty(nv)
+    rz = np.empty(nv)
+    rn = np.empty(nv)
+    ri = np.empty(nv)
+    for t in range(nt):
+        px = targets[t, 0]
+        py = targets[t, 1]
+        pz = targets[t, 2]
+        for v in range(nv):
+            ax = px - vx[v]
+            ay = py - vy[v]
+            az = pz - vz[v]
+            rx[v] = ax
+            ry[v] = ay
+            rz[v] = az
+            n = np.sqrt(ax * ax + ay * ay + az * az)
+            rn[v] = n
+            ri[v] = 1.0 / n
+        ux = 0.0
+        uy = 0.0
+        uz = 0.0
+        j00 = 0.0
+        j01 = 0.0
+        j02 = 0.0
+        j10 = 0.0
+        j11 = 0.0
+        j12 = 0.0
+        j20 = 0.0
+        j21 = 0.0
+        j22 = 0.0
+        for f in range(ng + 1):
+            st = sts[f]
+            l2s = ls if f == 0 else lc
+            gam = g_span if f == 0 else g_chord
+            for a in range(los[f], his[f]):
+                b = a + st
+                r1x = rx[a]
+                r1y = ry[a]
+                r1z = rz[a]
+                r2x = rx[b]
+                r2y = ry[b]
+                r2z = rz[b]
+                n1 = rn[a]
+                n2 = rn[b]
+                i1 = ri[a]
+                i2 = ri[b]
+                l2 = l2s[a]
+                cx = r1y * r2z - r1z * r2y
+                cy = r1z * r2x - r1x * r2z
+                cz = r1x * r2y - r1y * r2x
+                c2 = cx * cx + cy * cy + cz * cz
+                ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
+                pp = n1 * n2
+                dd = pp + r1x * r2x + r1y * r2y + r1z * r2z
+                q0 = ok / (ok * pp * dd + (1.0 - ok))
+                nsum = n1 + n2
+                w = gam[a] * _INV_4PI * q0
+                k = w * nsum
+                e = nsum * pp * q0
+                al1 = w * (i1 - nsum * i1 * i1 - e * (n2 * i1 + 1.0))
+                al2 = w * (i2 - nsum * i2 * i2 - e * (n1 * i2 + 1.0))
+                gx = al1 * r1x + al2 * r2x
+                gy = al1 * r1y + al2 * r2y
+                gz = al1 * r1z + al2 * r2z
+                dx = r1x - r2x
+                dy = r1y - r2y
+                dz = r1z - r2z
                 sq = 1.0 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
-                f = c2 * sq
-                fp = 2.0 * k * rc4 * l2 * l2 * sq * sq * sq     # k df/dc2 * 2
-                # grad c2 / 2 = c × (r1 − r2)
-                hx = cy * dz - cz * dy
-                hy = cz * dx - cx * dz
-                hz = cx * dy - cy * dx
-                gx = f * gx + fp * hx
-                gy = f * gy + fp * hy
-                gz = f * gz + fp * hz
-                k *= f
-            ux += k * cx
-            uy += k * cy
-            uz += k * cz
-            # d(c)/dp · e_j = (r1 − r2) × e_j
-            j00 += cx * gx
-            j01 += cx * gy - k * dz
-            j02 += cx * gz + k * dy
-            j10 += cy * gx + k * dz
-            j11 += cy * gy
-            j12 += cy * gz - k * dx
-            j20 += cz * gx - k * dy
-            j21 += cz * gy + k * dx
-            j22 += cz * gz
+                fc = c2 * sq
+                fp = 2.0 * k * rc4 * l2 * l2 * sq * sq * sq      # 2 k df/dc2; ∇c2/2 = c × d
+                gx = fc * gx + fp * (cy * dz - cz * dy)
+                gy = fc * gy + fp * (cz * dx - cx * dz)
+                gz = fc * gz + fp * (cx * dy - cy * dx)
+                k *= fc
+                ux += k * cx
+                uy += k * cy
+                uz += k * cz
+                j00 += cx * gx
+                j01 += cx * gy - k * dz
+                j02 += cx * gz + k * dy
+                j10 += cy * gx + k * dz
+                j11 += cy * gy
+                j12 += cy * gz - k * dx
+                j20 += cz * gx - k * dy
+                j21 += cz * gy + k * dx
+                j22 += cz * gz
         out[t, 0] += ux
         out[t, 1] += uy
         out[t, 2] += uz
