@@ -68,7 +68,8 @@ class UVLM:
         (residual of the best rigid fit ≤ this [m]; None: never); see
         :class:`~gustenv.aero.circulation.BoundSystem`. 0 (default): exact rigid motion
         only — exact. > 0: an approximation for a deforming lattice (FSI sub-iterations
-        within a few mm of each other), error ∝ the residual.
+        within a few mm of each other), error ∝ the residual (HALE FSI step, 2 mm: nodal
+        loads within 4e-5).
     wake_reuse_tol : float or None
         Within one time step the wake beyond its first row is fixed in G, so its induced
         velocity at the collocation and force points is kept from the step's first solve and
@@ -80,9 +81,10 @@ class UVLM:
         With ``wake_reuse_tol`` > 0: also compute the gradient of the far wake's velocity at
         the targets when it is evaluated (the step's first solve), and let later solves of
         the step use the first-order update ``v + ∇v · δx`` instead of the constant ``v``.
-        The error drops from ``|δx| |∇v|`` to ``|δx|² |∇∇v| / 2`` (a 1 cm move of the HALE
-        lattice: see ``tests/aero/test_reuse.py``); the evaluation costs ~1.6× the plain one.
-        False (default): constant reuse.
+        The error drops from ``|δx| |∇v|`` to ``|δx|² |∇∇v| / 2`` (measured in
+        ``tests/aero/test_fast_paths.py``; on a recorded HALE FSI step with δx up to 8.6 mm the
+        nodal loads stay within 1.5e-5 of the exact solves); the evaluation costs ~2× the
+        plain one. False (default): constant reuse.
     lu_refinement : int
         For a deformed lattice, at most this many steps of iterative refinement with the
         last LU before factoring afresh; the result equals the direct solve to round-off
@@ -199,11 +201,7 @@ class UVLM:
             else:
                 velocity_from_grids(mids, pack_extended(g, self.wakes, gamma), self.core,
                                     out=v_mid, rc=self.rc)
-        elif reused is not None:
-            bvel, rot = reused
-            v_mid += (bvel @ gamma).reshape(-1, 3) @ rot.T
-            velocity_from_segments(mids, *wake_segs, self.core, out=v_mid, rc=self.rc)
-        else:
+        else:                       # steady: nothing is cached (reused is None)
             velocity_from_segments(mids, *wake_segs, self.core, out=v_mid, rc=self.rc)
             velocity_from_segments(mids, g.seg_a, g.seg_b,
                                    segment_gamma(g.ring_p, g.ring_m, gamma), self.core,
