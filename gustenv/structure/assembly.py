@@ -20,7 +20,7 @@ from gustenv.structure import _kernels as K
 from gustenv.structure import _tangent as KT
 from gustenv.structure._treelu import TreeLU, TreePattern
 from gustenv.structure.beam import Beam
-from gustenv.structure.rotations import crv_from_quat, rotmat
+from gustenv.structure.rotations import crv_from_quat, rotmat_rows, spatial_rows
 
 __all__ = ["BeamState", "Loads", "Assembler", "reference_state"]
 
@@ -67,7 +67,7 @@ class BeamState:
 
     def rotmats(self) -> np.ndarray:
         """Nodal rotation matrices, (n_nodes, 3, 3)."""
-        return np.array([rotmat(q) for q in self.quat])
+        return rotmat_rows(np.ascontiguousarray(self.quat, dtype=float))
 
     def crv(self) -> np.ndarray:
         """Nodal rotation vectors (CRV, angle in [0, pi]) [rad], (n_nodes, 3)."""
@@ -75,11 +75,13 @@ class BeamState:
 
     def omega_spatial(self) -> np.ndarray:
         """Spatial angular velocities [rad/s], (n_nodes, 3)."""
-        return np.einsum("nij,nj->ni", self.rotmats(), self.omega)
+        return spatial_rows(np.ascontiguousarray(self.quat, dtype=float),
+                            np.ascontiguousarray(self.omega, dtype=float))
 
     def alpha_spatial(self) -> np.ndarray:
         """Spatial angular accelerations [rad/s^2], (n_nodes, 3)."""
-        return np.einsum("nij,nj->ni", self.rotmats(), self.alpha)
+        return spatial_rows(np.ascontiguousarray(self.quat, dtype=float),
+                            np.ascontiguousarray(self.alpha, dtype=float))
 
 
 def reference_state(beam: Beam) -> BeamState:

@@ -22,7 +22,7 @@ from numba import njit
 
 __all__ = [
     "skew", "cross", "matvec", "matTvec", "matmul", "quat_mul", "quat_conj", "quat_from_crv",
-    "crv_from_quat", "rotmat",
+    "crv_from_quat", "rotmat", "rotmat_rows", "spatial_rows",
     "tangent_crv", "quat_from_rotmat", "rotmat_from_crv", "crv_from_rotmat",
 ]
 
@@ -159,6 +159,29 @@ def rotmat(q):
     r[2, 1] = 2.0 * (y * z + w * x)
     r[2, 2] = 1.0 - 2.0 * (x * x + y * y)
     return r
+
+
+@njit(cache=True)
+def rotmat_rows(quats):
+    """Rotation matrices (n, 3, 3) of unit quaternions (n, 4), one call for all (float64;
+    the same arithmetic as :func:`rotmat`)."""
+    n = quats.shape[0]
+    out = np.empty((n, 3, 3))
+    for i in range(n):
+        out[i] = rotmat(quats[i])
+    return out
+
+
+@njit(cache=True)
+def spatial_rows(quats, v):
+    """``rotmat(quats[i]) @ v[i]`` for (n, 4) quaternions and (n, 3) vectors (float64)."""
+    n = quats.shape[0]
+    out = np.empty((n, 3))
+    for i in range(n):
+        r = rotmat(quats[i])
+        for a in range(3):
+            out[i, a] = r[a, 0] * v[i, 0] + r[a, 1] * v[i, 1] + r[a, 2] * v[i, 2]
+    return out
 
 
 @njit(cache=True)

@@ -242,3 +242,15 @@ def test_analytic_tangent_matches_complex_step(case, amp):
     assert np.abs(J - J_ref).max() < 1e-11 * scale
     if case != "mass":
         assert np.abs(J_ref - J_ref.T).max() > 1e-3 * scale  # non-symmetric terms present
+
+
+def test_row_rotations_match_rotmat():
+    """BeamState.rotmats / omega_spatial / alpha_spatial (one numba call for all nodes) equal
+    the per-node ``rotmat(q) @ v`` (1e-15 relative)."""
+    beam = _curved_beam(())
+    st = _random_state(beam, np.random.default_rng(12), amp=1.0)
+    R = np.array([rotmat(q) for q in st.quat])
+    np.testing.assert_array_equal(st.rotmats(), R)
+    for got, v in ((st.omega_spatial(), st.omega), (st.alpha_spatial(), st.alpha)):
+        ref = np.einsum("nij,nj->ni", R, v)
+        np.testing.assert_allclose(got, ref, rtol=1e-15, atol=1e-15 * np.abs(ref).max())
