@@ -154,6 +154,19 @@ class Surface:
         object.__setattr__(self, "velocities", vel)
         self._check_panels()
 
+    @classmethod
+    def _trusted(cls, name: str, vertices: np.ndarray, velocities: np.ndarray) -> "Surface":
+        """A surface from read-only float64 grids whose finiteness is already checked; only
+        the panel check runs (used by :meth:`Lattice.from_stacked`)."""
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"surface name must be a non-empty string; got {name!r}")
+        s = object.__new__(cls)
+        object.__setattr__(s, "name", name)
+        object.__setattr__(s, "vertices", vertices)
+        object.__setattr__(s, "velocities", velocities)
+        s._check_panels()
+        return s
+
     @property
     def m(self) -> int:
         """Chordwise panel count M."""
@@ -374,6 +387,60 @@ class Lattice:
         sizes = [s.m * s.n for s in surfaces]
         self.offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
         self._geometry = None
+        self._stacked = None         # (P, V) (nv, 3) when built by from_stacked
+
+    @classmethod
+    def from_stacked(cls, layout: Sequence[tuple], vertices, velocities=None) -> "Lattice":
+        """A lattice from all surfaces' vertex grids stacked in one array (one validation
+        pass; the fast path for a coupling layer that places every vertex at once).
+
+        Parameters
+        ----------
+        layout : sequence of (name, (M+1, N+1))
+            Surface names and grid sizes, in lattice order.
+        vertices : (nv, 3) array_like
+            Vertex positions in G [m]: surface after surface, each grid row-major (row 0 the
+            leading edge), nv = Σ (M+1)(N+1).
+        velocities : (nv, 3) array_like, optional
+            Vertex velocities in G [m/s] (zero if omitted).
+
+        Raises
+        ------
+        ValueError
+            As :class:`Surface` and :class:`Lattice` (shapes, non-finite values naming the
+            surface and vertex, degenerate panels naming the surface and panel, names).
+        """
+        layout = [(str(n), (int(r), int(c))) for n, (r, c) in layout]
+        nv = sum(r * c for _, (r, c) in layout)
+        P = np.array(vertices, dtype=np.float64, copy=True)
+        V = (np.zeros_like(P) if velocities is None
+             else np.array(velocities, dtype=np.float64, copy=True))
+        if P.shape != (nv, 3) or V.shape != (nv, 3):
+            raise ValueError(f"stacked vertices and velocities must have shape ({nv}, 3) for "
+                             f"the layout {layout}; got {P.shape} and {V.shape}")
+        for what, a in (("vertices", P), ("velocities", V)):
+            if not np.isfinite(a.sum()):
+                i = int(np.argmax(~np.isfinite(a).all(axis=1)))
+                o = 0
+                for name, (r, c) in layout:
+                    if i < o + r * c:
+                        raise ValueError(f"surface {name!r}: {what} of vertex (row "
+                                         f"{(i - o) // c}, column {(i - o) % c}) is not "
+                                         f"finite: {a[i].tolist()}")
+                    o += r * c
+        P.setflags(write=False)
+        V.setflags(write=False)
+        surfaces, o = [], 0
+        for name, (r, c) in layout:
+            if r < 2 or c < 2:
+                raise ValueError(f"surface {name!r}: a grid needs (M+1, N+1) >= (2, 2) "
+                                 f"vertices; got {(r, c)}")
+            surfaces.append(Surface._trusted(name, P[o:o + r * c].reshape(r, c, 3),
+                                             V[o:o + r * c].reshape(r, c, 3)))
+            o += r * c
+        lat = cls(surfaces)
+        lat._stacked = (P, V)
+        return lat
 
     @property
     def n_panels(self) -> int:
@@ -437,8 +504,11 @@ class Lattice:
 
     def _build_geometry(self) -> LatticeGeometry:
         top = _topology(self.shapes)
-        P = np.concatenate([s.vertices.reshape(-1, 3) for s in self.surfaces])
-        V = np.concatenate([s.velocities.reshape(-1, 3) for s in self.surfaces])
+        if self._stacked is not None:
+            P, V = self._stacked
+        else:
+            P = np.concatenate([s.vertices.reshape(-1, 3) for s in self.surfaces])
+            V = np.concatenate([s.velocities.reshape(-1, 3) for s in self.surfaces])
         nb = self.n_panels
         R = np.empty_like(P)
         RV = np.empty_like(P)

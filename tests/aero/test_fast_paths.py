@@ -294,3 +294,28 @@ def test_controls_deflect_the_same_with_non_contiguous_grids():
     deflect_grids(b, ctl, {"flap": (0.2, 0.5)})
     np.testing.assert_allclose(a["w"][0], b["w"][0], rtol=0, atol=1e-13)
     np.testing.assert_allclose(a["w"][1], b["w"][1], rtol=0, atol=1e-13)
+
+
+def test_lattice_from_stacked_equals_surface_by_surface():
+    """Lattice.from_stacked gives the same surfaces and geometry as building each Surface
+    (bit for bit) and names the surface and vertex of a non-finite value, and the surface
+    and panel of a degenerate one."""
+    lat = _two_surfaces(np.random.default_rng(18))
+    layout = [(s.name, s.vertices.shape[:2]) for s in lat.surfaces]
+    P = np.concatenate([s.vertices.reshape(-1, 3) for s in lat.surfaces])
+    V = np.concatenate([s.velocities.reshape(-1, 3) for s in lat.surfaces])
+    fast = Lattice.from_stacked(layout, P, V)
+    assert fast.names == lat.names and fast.shapes == lat.shapes
+    for a, b in zip(fast.surfaces, lat.surfaces):
+        assert np.array_equal(a.vertices, b.vertices) and np.array_equal(a.velocities,
+                                                                          b.velocities)
+    for k in ("colloc", "normals", "area", "seg_a", "seg_vel", "ring_verts"):
+        assert np.array_equal(getattr(fast.geometry, k), getattr(lat.geometry, k)), k
+    bad = P.copy()
+    bad[20 + 5] = np.nan                      # surface "b" (20 vertices in "a"), row 1, col 1
+    with pytest.raises(ValueError, match=r"surface 'b': vertices of vertex \(row 1, column 1\)"):
+        Lattice.from_stacked(layout, bad, V)
+    flat = P.copy()
+    flat[1] = flat[0]                         # collapses panel (0, 0) of "a"
+    with pytest.raises(ValueError, match=r"surface 'a': panel \(row 0, column 0\) is degenerate"):
+        Lattice.from_stacked(layout, flat)
