@@ -73,9 +73,11 @@ class UVLM:
     wake_reuse_tol : float or None
         Within one time step the wake beyond its first row is fixed in G, so its induced
         velocity at the collocation and force points is kept from the step's first solve and
-        reused by later solves (FSI sub-iterations) while no such point has moved by more
-        than this [m] (error ≤ tol × the far wake's velocity gradient). 0 (default) reuses
-        only for unchanged points — exact; None never reuses. The first wake row, attached to
+        reused by later solves (FSI sub-iterations) at every point that has not moved by more
+        than this [m] since its value was computed (error ≤ tol × the far wake's velocity
+        gradient); the points that moved further are recomputed alone (all of them when more
+        than half moved). 0 (default) reuses only for unchanged points — exact; None never
+        reuses. The first wake row, attached to
         the moving trailing edge, is always recomputed.
     far_wake_gradient : bool
         With ``wake_reuse_tol`` > 0: also compute the gradient of the far wake's velocity at
@@ -120,6 +122,8 @@ class UVLM:
             raise ValueError(f"wake_reuse_tol must be >= 0 [m] or None; got {wake_reuse_tol!r}")
         self.wake_reuse_tol = wake_reuse_tol
         self.far_wake_gradient = bool(far_wake_gradient)
+        self.far_wake_full = 0       # far-wake evaluations at all targets / at moved ones
+        self.far_wake_partial = 0
         self._step_id = 0
         self._far = None             # (step id, targets, far-wake velocity, gradient or None)
 
@@ -221,10 +225,21 @@ class UVLM:
         if tol is not None and c is not None and c[0] == self._step_id \
                 and c[1].shape == targets.shape:
             d = targets - c[1]
-            if np.max(np.abs(d)) <= tol:
-                if c[3] is None:
+            if c[3] is not None:
+                if np.max(np.abs(d)) <= tol:
+                    return c[2] + np.einsum("tij,tj->ti", c[3], d)
+            else:
+                # per target: reuse where it moved <= tol, recompute only the others
+                moved = np.flatnonzero(np.max(np.abs(d), axis=1) > tol)
+                if moved.size == 0:
                     return c[2]
-                return c[2] + np.einsum("tij,tj->ti", c[3], d)
+                if moved.size <= targets.shape[0] // 2:
+                    sub = np.ascontiguousarray(targets[moved])
+                    c[1][moved] = sub
+                    c[2][moved] = velocity_from_grids(sub, wake_grids(self.wakes, "far"),
+                                                      self.core, rc=self.rc)
+                    self.far_wake_partial += 1
+                    return c[2].copy()
         packed = wake_grids(self.wakes, "far")
         v = np.zeros((targets.shape[0], 3))
         grad = None
@@ -235,8 +250,9 @@ class UVLM:
                                                 self.core, self.rc ** 4, v, grad)
         else:
             velocity_from_grids(targets, packed, self.core, out=v, rc=self.rc)
+        self.far_wake_full += 1
         self._far = (self._step_id, targets.copy(), v, grad)
-        return v
+        return v.copy()
 
     # ------------------------------------------------------------------ steady
     def steady(self, lattice: Lattice | None = None, t: float = 0.0,

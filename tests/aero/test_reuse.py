@@ -122,3 +122,22 @@ def test_smooth_core_bounds_a_wake_vortex_at_a_collocation_point():
         res = alone.step()
     f0 = probe.result.force
     assert np.linalg.norm(res.force - f0) <= 1e-3 * np.linalg.norm(f0)   # measured 1.7e-4
+
+
+def test_far_wake_reuse_recomputes_only_the_points_that_moved():
+    """wake_reuse_tol = 1 mm with only the tail moved by 5 mm (> tol): the tail's points are
+    recomputed alone (a partial far-wake evaluation, no full one), and the far-wake velocity
+    equals the exact one at every moved point (1e-13) and the reused one at the others."""
+    lat, exact = _setup(wake_reuse_tol=None)
+    _, approx = _setup(wake_reuse_tol=1e-3)
+    for s in (exact, approx):
+        s.advance()
+        s.solve(lat)
+    wing, tail = lat.surfaces
+    tail_moved = type(tail)(tail.name, tail.vertices + [0.0, 0.0, 0.005], tail.velocities)
+    moved = Lattice([wing, tail_moved])
+    full, part = approx.far_wake_full, approx.far_wake_partial
+    fa = approx.solve(moved).force
+    assert (approx.far_wake_full, approx.far_wake_partial) == (full, part + 1)
+    fe = exact.solve(moved).force
+    np.testing.assert_allclose(fa, fe, rtol=0, atol=1e-13 * np.linalg.norm(fe))
