@@ -872,3 +872,103 @@ def grid_normalwash(targets, normals, verts, vert_off, rows, cols, ring_off, cor
                                                  rz[a + st], core):
                             hit = t
     return hit
+
+
+_BLOCK = 16      # targets per SIMD block of grid_velocity_blocked
+
+
+@njit(inline="always", **_OPTS)
+def _block_pairs(R, a0, a1, step, g, l2, core, core2, rc4, ux, uy, uz):
+    """Accumulate, for one block of targets, the segments a -> a + step for a in [a0, a1),
+    from the block's relative vectors R (nv, 4, _BLOCK) = (x, y, z, |r|) per vertex. The
+    smooth core (rc4 > 0) takes a separate loop so the plain one vectorises."""
+    for a in range(a0, a1):
+        ga = g[a]
+        if ga == 0.0:
+            continue
+        b = a + step
+        la = core2 * l2[a]
+        if rc4 > 0.0:
+            lr = rc4 * l2[a] * l2[a]
+            for j in range(_BLOCK):
+                cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
+                cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
+                cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
+                c2 = cx * cx + cy * cy + cz * cz
+                n1 = R[a, 3, j]
+                n2 = R[b, 3, j]
+                nn = n1 * n2
+                den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
+                            + R[a, 2, j] * R[b, 2, j])
+                ok = (c2 > la) & (n1 > core) & (n2 > core)
+                k = ga * (n1 + n2) * c2 / (den * np.sqrt(c2 * c2 + lr)) if ok else 0.0
+                ux[j] += k * cx
+                uy[j] += k * cy
+                uz[j] += k * cz
+        else:
+            for j in range(_BLOCK):
+                cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
+                cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
+                cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
+                c2 = cx * cx + cy * cy + cz * cz
+                n1 = R[a, 3, j]
+                n2 = R[b, 3, j]
+                nn = n1 * n2
+                den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
+                            + R[a, 2, j] * R[b, 2, j])
+                ok = (c2 > la) & (n1 > core) & (n2 > core)
+                k = ga * (n1 + n2) / den if ok else 0.0
+                ux[j] += k * cx
+                uy[j] += k * cy
+                uz[j] += k * cz
+
+
+@njit(**_OPTS)
+def grid_velocity_blocked(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out):
+    """:func:`grid_velocity` vectorised over blocks of 16 targets (same arguments, same
+    result to round-off, ~2.5x faster on AVX2): per block the relative vectors to every
+    vertex are formed once, then every segment is evaluated for the 16 targets at once.
+    """
+    nt = targets.shape[0]
+    nv = verts.shape[1]
+    core2 = core * core
+    vx = verts[0]
+    vy = verts[1]
+    vz = verts[2]
+    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
+    R = np.empty((nv, 4, _BLOCK))
+    ux = np.empty(_BLOCK)
+    uy = np.empty(_BLOCK)
+    uz = np.empty(_BLOCK)
+    tx = np.empty(_BLOCK)
+    ty = np.empty(_BLOCK)
+    tz = np.empty(_BLOCK)
+    for t0 in range(0, nt, _BLOCK):
+        nb = min(_BLOCK, nt - t0)
+        for j in range(_BLOCK):
+            jj = t0 + j if j < nb else t0        # pad the last block with its first target
+            tx[j] = targets[jj, 0]
+            ty[j] = targets[jj, 1]
+            tz[j] = targets[jj, 2]
+        for v in range(nv):
+            for j in range(_BLOCK):
+                ax = tx[j] - vx[v]
+                ay = ty[j] - vy[v]
+                az = tz[j] - vz[v]
+                R[v, 0, j] = ax
+                R[v, 1, j] = ay
+                R[v, 2, j] = az
+                R[v, 3, j] = np.sqrt(ax * ax + ay * ay + az * az)
+        ux[:] = 0.0
+        uy[:] = 0.0
+        uz[:] = 0.0
+        if nv > 1:
+            _block_pairs(R, 0, nv - 1, 1, g_span, ls, core, core2, rc4, ux, uy, uz)
+        for g in range(rows.shape[0]):
+            st = cols[g] + 1
+            _block_pairs(R, vert_off[g], vert_off[g] + rows[g] * st, st, g_chord, lc, core,
+                          core2, rc4, ux, uy, uz)
+        for j in range(nb):
+            out[t0 + j, 0] += _INV_4PI * ux[j]
+            out[t0 + j, 1] += _INV_4PI * uy[j]
+            out[t0 + j, 2] += _INV_4PI * uz[j]

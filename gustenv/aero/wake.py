@@ -182,11 +182,13 @@ def velocity_from_grids(targets: np.ndarray, packed: tuple, core: float,
     """Velocity (nt, 3) [m/s] at ``targets`` induced by packed wake grids (:func:`wake_grids`).
 
     ``core`` is the hard cut-off radius [m], ``rc`` the smooth (Vatistas) core radius [m].
+    Evaluated by :func:`~gustenv.aero._kernels.grid_velocity_blocked` (equal to
+    :func:`~gustenv.aero._kernels.grid_velocity` to round-off).
     """
     if out is None:
         out = np.zeros((targets.shape[0], 3))
     verts, vo, rw, cl, gs, gc = packed
     if rw.size and targets.shape[0]:
-        _kernels.grid_velocity(np.ascontiguousarray(targets), verts, vo, rw, cl, gs, gc,
-                                       float(core), float(rc) ** 4, out)
+        _kernels.grid_velocity_blocked(np.ascontiguousarray(targets), verts, vo, rw, cl, gs,
+                                       gc, float(core), float(rc) ** 4, out)
     return out

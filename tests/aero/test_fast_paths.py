@@ -69,7 +69,8 @@ def test_velocity_gradient_kernel_matches_finite_differences(rc):
 
 
 def test_grid_velocity_and_normalwash_match_reference():
-    """The hoisted-length velocity kernel equals the ring-by-ring NumPy reference, and the
+    """The hoisted-length velocity kernel equals the ring-by-ring NumPy reference and the
+    blocked kernel equals it (1e-12, accumulating into ``out``), and the
     normal-only AIC kernel equals the reference AIC and the 3-component kernel (1e-11); a
     target on a bound segment is reported as a crossing."""
     rng = np.random.default_rng(12)
@@ -101,6 +102,15 @@ def test_grid_velocity_and_normalwash_match_reference():
     np.testing.assert_allclose(out, ring_velocity_reference(t, _rings(w.vertices),
                                                             w.gamma.reshape(-1), 1e-6),
                                rtol=1e-11, atol=1e-12)
+    # the 16-target blocked kernel: 15 (one padded block) and 40 targets (two full blocks
+    # and a partial one), plain and smooth core
+    for nt in (15, 40):
+        tt = rng.uniform(-1, 4, (nt, 3))
+        for rc4 in (0.0, 0.05 ** 4):
+            a, b = np.zeros((nt, 3)), np.ones((nt, 3))
+            _kernels.grid_velocity(tt, *pk, 1e-6, rc4, a)
+            _kernels.grid_velocity_blocked(tt, *pk, 1e-6, rc4, b)
+            np.testing.assert_allclose(b - 1.0, a, rtol=1e-12, atol=1e-13)
 
 
 def _geometry_reference(lat):
