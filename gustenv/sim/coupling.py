@@ -15,6 +15,7 @@ Gauss-Seidel iterations diverge and fixed relaxation converges slowly.
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg import cho_factor, cho_solve
 
 __all__ = ["AitkenRelaxation", "InterfaceQuasiNewton", "make_accelerator"]
 
@@ -93,13 +94,21 @@ class InterfaceQuasiNewton:
 
 
 def _least_squares(v: np.ndarray, b: np.ndarray, rcond: float) -> np.ndarray:
-    """argmin |v c - b| for a tall ``v`` (n x m, m small), singular values below ``rcond`` times
-    the largest dropped: the eigen-decomposition of the m x m normal matrix, ~5x cheaper than
-    LAPACK's SVD or QR at the interface size (390 x 40), and accurate for rcond >> 1e-8."""
-    w, u = np.linalg.eigh(v.T @ v)
-    keep = w > (rcond * rcond) * w[-1]
-    u = u[:, keep]
-    return u @ ((u.T @ (v.T @ b)) / w[keep])
+    """argmin |v c - b|^2 + (rcond s_max)^2 |c|^2 for a tall ``v`` (n x m, m small; s_max its
+    largest singular value, bounded by the Gram matrix's largest diagonal entry): the
+    Cholesky factorisation of the regularised m x m normal matrix, ~8x cheaper than LAPACK's
+    SVD at the interface size (390 x 40). Columns with singular values far below
+    ``rcond s_max`` (near-dependent secant pairs) get ~zero weight, as truncation would give
+    them."""
+    g = v.T @ v
+    g[np.diag_indices_from(g)] += (rcond * rcond) * max(float(np.max(np.diag(g))), 1e-300)
+    try:
+        return cho_solve(cho_factor(g, check_finite=False), v.T @ b, check_finite=False)
+    except np.linalg.LinAlgError:            # not positive definite in floating point
+        w, u = np.linalg.eigh(g)
+        keep = w > (rcond * rcond) * w[-1]
+        u = u[:, keep]
+        return u @ ((u.T @ (v.T @ b)) / w[keep])
 
 
 def make_accelerator(name: str, omega0: float):
