@@ -160,9 +160,9 @@ class BoundSystem:
             return last[1]                  # the same geometry as the last assembly
         self.assemblies += 1
         aic = np.empty((nb, nb))
-        hit = _kernels.grid_normalwash(g.colloc, g.normals, g.ring_verts, g.grid_off,
-                                       g.grid_rows, g.grid_cols, g.offsets[:-1], self.core,
-                                       self.rc4, aic)
+        hit = _kernels.grid_normalwash_blocked(g.colloc, g.normals, g.ring_verts, g.grid_off,
+                                               g.grid_rows, g.grid_cols, g.offsets[:-1],
+                                               self.core, self.rc4, aic)
         if hit >= 0:
             self._raise_crossing(lattice, int(hit))
         if strip is not None:

@@ -90,9 +90,17 @@ def test_grid_velocity_and_normalwash_match_reference():
     _kernels.grid_ring_influence(t, nrm, verts, off, rows, cols, ring_off, 1e-6, 0.0, ref,
                                  np.zeros((0, 3, 0)))
     np.testing.assert_allclose(aic, ref, rtol=1e-12, atol=1e-13)
+    blk = np.empty((15, 12))
+    assert _kernels.grid_normalwash_blocked(t, nrm, verts, off, rows, cols, ring_off, 1e-6,
+                                            0.0, blk) == -1
+    np.testing.assert_allclose(blk, aic, rtol=1e-12, atol=1e-13)
     on = 0.5 * (grids[1][1, 0] + grids[1][1, 1])[None]
     assert _kernels.grid_normalwash(on, nrm[:1], verts, off, rows, cols, ring_off, 1e-6, 0.0,
                                     np.empty((1, 12))) == 0
+    two = np.concatenate([t[:3], on])                       # the crossing is target 3
+    assert _kernels.grid_normalwash_blocked(two, np.concatenate([nrm[:3], nrm[:1]]), verts,
+                                            off, rows, cols, ring_off, 1e-6, 0.0,
+                                            np.empty((4, 12))) == 3
     w = Wake("w", 3, None)
     w.vertices = grids[0]
     w.gamma = rng.standard_normal((2, 3))
