@@ -75,9 +75,8 @@ class UVLM:
         velocity at the collocation and force points is kept from the step's first solve and
         reused by later solves (FSI sub-iterations) at every point that has not moved by more
         than this [m] since its value was computed (error ≤ tol × the far wake's velocity
-        gradient); the points that moved further are recomputed alone (all of them when more
-        than half moved). 0 (default) reuses only for unchanged points — exact; None never
-        reuses. The first wake row, attached to
+        gradient); the points that moved further are recomputed alone. 0 (default) reuses
+        only for unchanged points — exact; None never reuses. The first wake row, attached to
         the moving trailing edge, is always recomputed.
     far_wake_gradient : bool
         With ``wake_reuse_tol`` > 0: also compute the gradient of the far wake's velocity at
@@ -233,7 +232,7 @@ class UVLM:
                 moved = np.flatnonzero(np.max(np.abs(d), axis=1) > tol)
                 if moved.size == 0:
                     return c[2]
-                if moved.size <= targets.shape[0] // 2:
+                if moved.size < targets.shape[0]:
                     sub = np.ascontiguousarray(targets[moved])
                     c[1][moved] = sub
                     c[2][moved] = velocity_from_grids(sub, wake_grids(self.wakes, "far"),
