@@ -151,6 +151,8 @@ def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[ControlSurface]
         if ctl.surface not in grids:
             raise ValueError(f"control {cname!r}: no surface {ctl.surface!r}; surfaces are "
                              f"{sorted(grids)}")
+        if delta == 0.0 and rate == 0.0:
+            continue
         P, V = grids[ctl.surface]
         s = _Grid(ctl.surface, P.shape[0] - 1, P.shape[1] - 1)
         h, j0, j1 = ctl.resolve(s)
@@ -167,8 +169,6 @@ def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[ControlSurface]
                                  f"{ctl.up!r}")
             if along < 0:
                 delta, rate = -delta, -rate
-        if delta == 0.0 and rate == 0.0:
-            continue
         r0 = 0 if ctl.all_moving else h + 1
         mask = moved.setdefault(s.name, np.zeros((s.m + 1, s.n + 1), dtype=bool))
         if mask[r0:, j0:j1 + 1].any():
