@@ -19,7 +19,7 @@ from typing import Mapping
 
 import numpy as np
 
-from gustenv.aero import Lattice, Surface
+from gustenv.aero import Lattice
 from gustenv.aero.control import apply_controls, deflect_grids
 
 __all__ = ["place_lattice", "lattice_grids", "control_signs"]
@@ -34,6 +34,7 @@ class _Plan:
     vertex_station: np.ndarray     # (V,) station of each vertex, surface-major, chord-major
     vertex_offset: np.ndarray      # (V, 1) signed distance from the beam along the chord [m]
     slices: tuple                  # per surface: (name, slice into V, (M+1, N+1, 3))
+    layout: tuple                  # per surface: (name, (M+1, N+1)), for Lattice.from_stacked
 
 
 _PLANS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
@@ -55,7 +56,8 @@ def _plan(model) -> _Plan:
             slices.append((s.name, slice(v0, v0 + nv), (s.m + 1, ns, 3)))
             s0, v0 = s0 + ns, v0 + nv
         plan = _Plan(np.concatenate(nodes), np.concatenate(dirs), np.concatenate(vst),
-                     np.concatenate(off)[:, None], tuple(slices))
+                     np.concatenate(off)[:, None], tuple(slices),
+                     tuple((name, shape[:2]) for name, _, shape in slices))
         _PLANS[model] = plan
     return plan
 
@@ -85,11 +87,12 @@ def place_lattice(model, pos, rotmats, vel=None, omega=None,
     deflections : mapping control name -> delta [rad] or (delta, rate [rad/s])
         Aircraft convention (trailing edge down positive; rudder trailing edge to +y_A).
     """
-    grids = lattice_grids(model, pos, rotmats, vel, omega)
+    plan = _plan(model)
+    verts, vels = _stacked(plan, pos, rotmats, vel, omega)
     if deflections:
-        deflect_grids(grids, [flap for _, flap in model.controls],
+        deflect_grids(_views(plan, verts, vels), [flap for _, flap in model.controls],
                       _uvlm_deflections(model, deflections))
-    return Lattice([Surface(name, p, v) for name, (p, v) in grids.items()])
+    return Lattice.from_stacked(plan.layout, verts, vels)
 
 
 def lattice_grids(model, pos, rotmats, vel=None, omega=None) -> dict:
@@ -97,6 +100,11 @@ def lattice_grids(model, pos, rotmats, vel=None, omega=None) -> dict:
     of ``model`` on a beam state (arguments as :func:`place_lattice`); one vectorised pass
     over all surfaces."""
     plan = _plan(model)
+    return _views(plan, *_stacked(plan, pos, rotmats, vel, omega))
+
+
+def _stacked(plan, pos, rotmats, vel, omega):
+    """All vertices and their velocities, (V, 3) each, surface after surface, row-major."""
     n = plan.station_nodes
     d = np.einsum("nij,nj->ni", rotmats[n], plan.chord_dirs)                   # (S, 3)
     arm = plan.vertex_offset * d[plan.vertex_station]                          # (V, 3)
@@ -108,6 +116,12 @@ def lattice_grids(model, pos, rotmats, vel=None, omega=None) -> dict:
         vels = np.zeros_like(verts) if vel is None else vel[vnode]
         if omega is not None:
             vels = vels + _cross(omega[vnode], arm)
+    return verts, vels
+
+
+def _views(plan, verts, vels) -> dict:
+    """Per-surface (M+1, N+1, 3) views of the stacked arrays (writable: deflections write
+    through)."""
     return {name: (verts[sl].reshape(shape), vels[sl].reshape(shape))
             for name, sl, shape in plan.slices}
 
