@@ -1072,3 +1072,86 @@ def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_
                                                      R[a + st, 2, j], core):
                                 hit = t
     return hit
+
+
+@njit(inline="always", **_OPTS)
+def _block_segment_velocity(R, a0, a1, step, l2, core, core2, rc4, w):
+    """Velocity per unit circulation of the segments a -> a + step, a in [a0, a1), at one
+    block of targets, into w (nv, 3, _BLOCK)."""
+    for a in range(a0, a1):
+        b = a + step
+        la = core2 * l2[a]
+        lr = rc4 * l2[a] * l2[a]
+        for j in range(_BLOCK):
+            cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
+            cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
+            cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
+            c2 = cx * cx + cy * cy + cz * cz
+            n1 = R[a, 3, j]
+            n2 = R[b, 3, j]
+            nn = n1 * n2
+            den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
+                        + R[a, 2, j] * R[b, 2, j])
+            ok = (c2 > la) & (n1 > core) & (n2 > core)
+            k = _INV_4PI * (n1 + n2) / den if ok else 0.0
+            if rc4 > 0.0:
+                k = k * c2 / np.sqrt(c2 * c2 + lr) if ok else 0.0
+            w[a, 0, j] = k * cx
+            w[a, 1, j] = k * cy
+            w[a, 2, j] = k * cz
+
+
+@njit(**_OPTS)
+def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, core, rc4,
+                               out_vel):
+    """The velocity matrix of :func:`grid_ring_influence` (``out_vel`` (nt, 3, nr) [1/m],
+    overwritten; same layout and result to round-off), vectorised over blocks of 16
+    targets."""
+    nt = targets.shape[0]
+    nv = verts.shape[1]
+    core2 = core * core
+    vx = verts[0]
+    vy = verts[1]
+    vz = verts[2]
+    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
+    R = np.empty((nv, 4, _BLOCK))
+    S = np.zeros((nv, 3, _BLOCK))
+    H = np.zeros((nv, 3, _BLOCK))
+    tx = np.empty(_BLOCK)
+    ty = np.empty(_BLOCK)
+    tz = np.empty(_BLOCK)
+    for t0 in range(0, nt, _BLOCK):
+        nb = min(_BLOCK, nt - t0)
+        for j in range(_BLOCK):
+            jj = t0 + j if j < nb else t0
+            tx[j] = targets[jj, 0]
+            ty[j] = targets[jj, 1]
+            tz[j] = targets[jj, 2]
+        for v in range(nv):
+            for j in range(_BLOCK):
+                ax = tx[j] - vx[v]
+                ay = ty[j] - vy[v]
+                az = tz[j] - vz[v]
+                R[v, 0, j] = ax
+                R[v, 1, j] = ay
+                R[v, 2, j] = az
+                R[v, 3, j] = np.sqrt(ax * ax + ay * ay + az * az)
+        if nv > 1:
+            _block_segment_velocity(R, 0, nv - 1, 1, ls, core, core2, rc4, S)
+        for g in range(rows.shape[0]):
+            st = cols[g] + 1
+            _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, lc, core,
+                                    core2, rc4, H)
+        for j in range(nb):
+            t = t0 + j
+            for g in range(rows.shape[0]):
+                st = cols[g] + 1
+                for i in range(rows[g]):
+                    a0 = vert_off[g] + i * st
+                    r0 = ring_off[g] + i * cols[g]
+                    for c in range(cols[g]):
+                        a = a0 + c
+                        b = a + st
+                        for x in range(3):
+                            out_vel[t, x, r0 + c] = (S[a, x, j] - S[b, x, j] + H[a + 1, x, j]
+                                                     - H[a, x, j])

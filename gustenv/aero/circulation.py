@@ -199,9 +199,9 @@ class BoundSystem:
         mids = np.ascontiguousarray(0.5 * (g.seg_a[force] + g.seg_b[force]))
         nb = lattice.n_panels
         bvel = np.empty((mids.shape[0], 3, nb))
-        _kernels.grid_ring_influence(mids, np.zeros_like(mids), g.ring_verts, g.grid_off,
-                                     g.grid_rows, g.grid_cols, g.offsets[:-1], self.core,
-                                     self.rc4, np.zeros((0, 0)), bvel)
+        _kernels.grid_ring_velocity_blocked(mids, g.ring_verts, g.grid_off, g.grid_rows,
+                                            g.grid_cols, g.offsets[:-1], self.core, self.rc4,
+                                            bvel)
         return bvel.reshape(-1, nb)
 
     def factor(self, lattice: Lattice, strip=None):
