@@ -29,7 +29,15 @@ from gustenv.sim.trim import TrimResult, trim
 from gustenv.structure import FrameMotion, Loads, NewmarkIntegrator, initial_state
 from gustenv.wind import UniformWind, WindField
 
-__all__ = ["Simulation", "StepResult"]
+__all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS"]
+
+#: UVLM options of the coupled step (override with ``uvlm_options``): within a step's FSI
+#: iterations the far wake's induced velocity is reused at points that moved < 5 mm, and the
+#: step's first AIC factorisation and bound velocity matrix at lattices within 2 mm of a
+#: rigid motion of it. Measured on 40 steps of the flexible HALE in regular von Kármán
+#: turbulence against the exact UVLM (both 0): root moments within 0.06 N m (their range
+#: over the run: 374 N m in-plane, 119 N m out-of-plane), 80 -> 23 ms per step.
+UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 2e-3}
 
 log = logging.getLogger(__name__)
 
@@ -108,10 +116,9 @@ class Simulation:
         together. ``"converged"``: the beam step is redone from the step's start and solved
         to its own Newton tolerance at every FSI iteration (the classic partitioned scheme).
     uvlm_options : dict, optional
-        Extra keyword arguments of :class:`gustenv.aero.UVLM` (e.g. ``smooth_core``). By
-        default ``wake_reuse_tol = 1e-3`` m: within a step's FSI iterations the far wake's
-        influence is reused while the lattice moves less than 1 mm (measured on 40 turbulent
-        steps: root loads within 0.07 N m of the exact solve, 27 % faster).
+        Extra keyword arguments of :class:`gustenv.aero.UVLM` (e.g. ``smooth_core``), on top
+        of :data:`UVLM_DEFAULTS` (far-wake and AIC reuse within a step; pass
+        ``{"wake_reuse_tol": 0, "aic_reuse_tol": 0}`` for the exact solves).
     """
 
     def __init__(self, model: CoupledModel | str = "flexible", wind: WindField | None = None,
@@ -186,7 +193,7 @@ class Simulation:
             self.thrust = tr.thrust
         self.t = 0.0
         lattice = self._lattice(state, self.controls, {})
-        opts = {"wake_reuse_tol": 1e-3, **(uvlm_options or {})}
+        opts = {**UVLM_DEFAULTS, **(uvlm_options or {})}
         self.uvlm = UVLM(lattice, self.dt, rho=self.rho, background=self.wind,
                          wake_rows=int(wake_panels), **opts)
         aero = self.uvlm.initialise(lattice, 0.0, mode="steady")
