@@ -45,6 +45,9 @@ class AitkenRelaxation:
     def end_step(self):
         pass
 
+    def restart(self):
+        self.omega = self.omega0
+
 
 class InterfaceQuasiNewton:
     """IQN-ILS with reuse of the secant information of the last ``reuse`` time steps.
@@ -91,6 +94,15 @@ class InterfaceQuasiNewton:
         if self.V:
             self.old.insert(0, (self.V, self.W))
             del self.old[self.reuse:]
+
+    def restart(self):
+        """Forget all secant information, of this step and the previous ones; the next update
+        is an under-relaxed fixed-point step. For a step that is not converging: columns from
+        a different state of the flight can mislead the least-squares model."""
+        self.old = []
+        self._old_v = self._old_w = None
+        self.V, self.W = [], []
+        self.r_prev = self.xt_prev = None
 
 
 def _least_squares(v: np.ndarray, b: np.ndarray, rcond: float) -> np.ndarray:

@@ -39,6 +39,11 @@ __all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS"]
 #: over the run: 374 N m in-plane, 119 N m out-of-plane), 80 -> 23 ms per step.
 UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 2e-3}
 
+#: FSI iteration after which a step still not converged drops the quasi-Newton model's
+#: secant columns from earlier steps (typical steps converge in 4-7 iterations; under abrupt
+#: control inputs, stale columns can otherwise stall or diverge the coupling).
+FSI_RESTART = 8
+
 log = logging.getLogger(__name__)
 
 
@@ -347,6 +352,8 @@ class Simulation:
                 if history[-1] < self.fsi_tol:
                     loads = new
                     break
+                if k + 1 == FSI_RESTART:
+                    acc.restart()
                 loads = acc.update(loads.ravel(), new.ravel()).reshape(new.shape)
             else:
                 raise ConvergenceError("FSI coupling", history,
