@@ -182,8 +182,8 @@ class UVLM:
             # first wake row at the collocation points; after the solve the bound rings and
             # the first wake row together at the force points (one grid, shared vertices)
             v_far = self._far_wake_velocity(np.concatenate([g.colloc, mids]))
-            v_c = v_far[:nc] + velocity_from_grids(g.colloc, pack_near(g, self.wakes),
-                                                    self.core, rc=self.rc)
+            near = pack_near(g, self.wakes)
+            v_c = v_far[:nc] + velocity_from_grids(g.colloc, near, self.core, rc=self.rc)
         else:
             v_far = None
             v_c = velocity_from_segments(g.colloc, *wake_segs, self.core, rc=self.rc)
@@ -199,8 +199,7 @@ class UVLM:
             if reused is not None:
                 bvel, rot = reused
                 v_mid += (bvel @ gamma).reshape(-1, 3) @ rot.T
-                velocity_from_grids(mids, pack_near(g, self.wakes), self.core, out=v_mid,
-                                    rc=self.rc)
+                velocity_from_grids(mids, near, self.core, out=v_mid, rc=self.rc)
             else:
                 velocity_from_grids(mids, pack_extended(g, self.wakes, gamma), self.core,
                                     out=v_mid, rc=self.rc)

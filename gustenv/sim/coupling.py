@@ -15,7 +15,7 @@ Gauss-Seidel iterations diverge and fixed relaxation converges slowly.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import cho_factor, cho_solve
+from numba import njit
 
 __all__ = ["AitkenRelaxation", "InterfaceQuasiNewton", "make_accelerator"]
 
@@ -58,7 +58,7 @@ class InterfaceQuasiNewton:
     under-relaxed Gauss-Seidel step.
     """
 
-    def __init__(self, omega0: float = 0.5, reuse: int = 8, rcond: float = 1e-6):
+    def __init__(self, omega0: float = 0.5, reuse: int = 8, rcond: float = 1e-8):
         self.omega0 = omega0
         self.reuse = reuse
         self.rcond = rcond
@@ -107,20 +107,52 @@ class InterfaceQuasiNewton:
 
 def _least_squares(v: np.ndarray, b: np.ndarray, rcond: float) -> np.ndarray:
     """argmin |v c - b|^2 + (rcond s_max)^2 |c|^2 for a tall ``v`` (n x m, m small; s_max its
-    largest singular value, bounded by the Gram matrix's largest diagonal entry): the
-    Cholesky factorisation of the regularised m x m normal matrix, ~8x cheaper than LAPACK's
-    SVD at the interface size (390 x 40). Columns with singular values far below
-    ``rcond s_max`` (near-dependent secant pairs) get ~zero weight, as truncation would give
-    them."""
+    largest singular value, bounded by the Gram matrix's largest diagonal entry): a Cholesky
+    solve of the regularised m x m normal matrix (~10x cheaper than LAPACK's SVD at the
+    interface size, 390 x 40). Columns with singular values far below ``rcond s_max``
+    (near-dependent secant pairs) get ~zero weight, as truncation would give them."""
     g = v.T @ v
-    g[np.diag_indices_from(g)] += (rcond * rcond) * max(float(np.max(np.diag(g))), 1e-300)
-    try:
-        return cho_solve(cho_factor(g, check_finite=False), v.T @ b, check_finite=False)
-    except np.linalg.LinAlgError:            # not positive definite in floating point
-        w, u = np.linalg.eigh(g)
-        keep = w > (rcond * rcond) * w[-1]
-        u = u[:, keep]
-        return u @ ((u.T @ (v.T @ b)) / w[keep])
+    g.flat[::g.shape[0] + 1] += (rcond * rcond) * max(float(g.diagonal().max()), 1e-300)
+    x, ok = _cholesky_solve(g, v.T @ b)
+    if ok:
+        return x
+    w, u = np.linalg.eigh(g)                 # not positive definite in floating point
+    keep = w > max(rcond * rcond, 1e-14) * w[-1]
+    u = u[:, keep]
+    return u @ ((u.T @ (v.T @ b)) / w[keep])
+
+
+@njit(cache=True)
+def _cholesky_solve(g, b):
+    """Solve g x = b for a small symmetric g by Cholesky; (x, False) if g is not positive
+    definite."""
+    m = g.shape[0]
+    low = np.zeros((m, m))
+    for j in range(m):
+        d = g[j, j]
+        for k in range(j):
+            d -= low[j, k] * low[j, k]
+        if not d > 0.0:
+            return np.zeros(m), False
+        low[j, j] = np.sqrt(d)
+        for i in range(j + 1, m):
+            e = g[i, j]
+            for k in range(j):
+                e -= low[i, k] * low[j, k]
+            low[i, j] = e / low[j, j]
+    y = np.empty(m)
+    for i in range(m):
+        e = b[i]
+        for k in range(i):
+            e -= low[i, k] * y[k]
+        y[i] = e / low[i, i]
+    x = np.empty(m)
+    for i in range(m - 1, -1, -1):
+        e = y[i]
+        for k in range(i + 1, m):
+            e -= low[k, i] * x[k]
+        x[i] = e / low[i, i]
+    return x, True
 
 
 def make_accelerator(name: str, omega0: float):

@@ -197,6 +197,7 @@ class Simulation:
                 self.controls["elevator"] = tr.elevator
             self.thrust = tr.thrust
         self.t = 0.0
+        self._station_nodes = np.concatenate([sm.nodes for sm in model.surfaces])
         lattice = self._lattice(state, self.controls, {})
         opts = {**UVLM_DEFAULTS, **(uvlm_options or {})}
         self.uvlm = UVLM(lattice, self.dt, rho=self.rho, background=self.wind,
@@ -238,11 +239,10 @@ class Simulation:
                              state.omega_spatial(), deflections=defl)
 
     def _nodal_loads(self, aero, state) -> np.ndarray:
+        parts = [np.concatenate(aero.station_loads(s.name, state.pos[s.nodes]), axis=1)
+                 for s in self.model.surfaces]
         out = np.zeros((self.model.beam.n_nodes, 6))
-        for s in self.model.surfaces:
-            f, m = aero.station_loads(s.name, state.pos[s.nodes])
-            np.add.at(out[:, :3], s.nodes, f)
-            np.add.at(out[:, 3:], s.nodes, m)
+        np.add.at(out, self._station_nodes, np.concatenate(parts))
         return out
 
     def _state_change(self, previous, trial) -> float:
