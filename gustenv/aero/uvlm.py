@@ -24,7 +24,7 @@ from gustenv.aero.forces import AeroResult, compute_loads
 from gustenv.aero import _kernels
 from gustenv.aero.lattice import Lattice
 from gustenv.aero.nearfield import pack_extended, pack_near
-from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
+from gustenv.aero.wake import Wake, coarse_wake, velocity_from_grids, wake_grids
 
 __all__ = ["UVLM"]
 
@@ -86,6 +86,13 @@ class UVLM:
         ``tests/aero/test_fast_paths.py``; on a recorded HALE FSI step with δx up to 8.6 mm the
         nodal loads stay within 1.5e-5 of the exact solves); the evaluation costs ~2× the
         plain one. False (default): constant reuse.
+    far_wake_coarsening : (distance, factor) or None
+        Approximate the far wake (rows ≥ 1) of a surface, where it acts on the targets of a
+        surface at least ``distance`` [m] away (bounding boxes; e.g. the wing's wake at the
+        tail), by its rings merged ``factor`` rows at a time (mean circulation;
+        :func:`~gustenv.aero.wake.coarse_wake`). None (default): exact. On the flexible
+        HALE, (3 m, 4): the wing wake's velocity at the tail within 2.6e-5 m/s (4e-4 of
+        it), the tail wakes' at the wing within 1e-6 m/s.
     lu_refinement : int
         For a deformed lattice, at most this many steps of iterative refinement with the
         last LU before factoring afresh; the result equals the direct solve to round-off
@@ -97,6 +104,7 @@ class UVLM:
                  smooth_core: float = 0.0,
                  gamma_dot_order: int = 2, aic_reuse_tol: float | None = 0.0,
                  wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
+                 far_wake_coarsening: tuple | None = None,
                  lu_refinement: int = 6):
         if not isinstance(lattice, Lattice):
             raise ValueError(f"lattice must be a gustenv.aero.Lattice; got {type(lattice)!r}")
@@ -121,6 +129,15 @@ class UVLM:
             raise ValueError(f"wake_reuse_tol must be >= 0 [m] or None; got {wake_reuse_tol!r}")
         self.wake_reuse_tol = wake_reuse_tol
         self.far_wake_gradient = bool(far_wake_gradient)
+        if far_wake_coarsening is None:
+            self.far_coarse = None
+        else:
+            dist, factor = far_wake_coarsening
+            if not (np.isfinite(dist) and dist > 0 and int(factor) == factor and factor >= 2):
+                raise ValueError(f"far_wake_coarsening must be (distance > 0 [m], integer "
+                                 f"factor >= 2); got {far_wake_coarsening!r}")
+            self.far_coarse = (float(dist), int(factor))
+        self._far_packs: dict = {}
         self.far_wake_full = 0       # far-wake evaluations at all targets / at moved ones
         self.far_wake_partial = 0
         self._step_id = 0
@@ -181,7 +198,8 @@ class UVLM:
             # unsteady: far wake (fixed within the step) at collocation and force points,
             # first wake row at the collocation points; after the solve the bound rings and
             # the first wake row together at the force points (one grid, shared vertices)
-            v_far = self._far_wake_velocity(np.concatenate([g.colloc, mids]))
+            v_far = self._far_wake_velocity(np.concatenate([g.colloc, mids]),
+                                            self._target_surfaces(g, force_seg))
             near = pack_near(g, self.wakes)
             v_c = v_far[:nc] + velocity_from_grids(g.colloc, near, self.core, rc=self.rc)
         else:
@@ -217,7 +235,13 @@ class UVLM:
         gdot = gamma_dot_fn(gamma)
         return compute_loads(lattice, t, gamma, gdot, v_all, self.rho)
 
-    def _far_wake_velocity(self, targets):
+    @staticmethod
+    def _target_surfaces(g, force_seg):
+        """Surface index of every far-wake target (collocation points, then force points)."""
+        col = np.repeat(np.arange(len(g.offsets) - 1), np.diff(g.offsets))
+        return np.concatenate([col, g.seg_surface[force_seg]])
+
+    def _far_wake_velocity(self, targets, surf):
         c = self._far
         tol = self.wake_reuse_tol
         if tol is not None and c is not None and c[0] == self._step_id \
@@ -234,23 +258,66 @@ class UVLM:
                 if moved.size < targets.shape[0]:
                     sub = np.ascontiguousarray(targets[moved])
                     c[1][moved] = sub
-                    c[2][moved] = velocity_from_grids(sub, wake_grids(self.wakes, "far"),
-                                                      self.core, rc=self.rc)
+                    c[2][moved] = self._far_velocity_at(sub, surf[moved])
                     self.far_wake_partial += 1
                     return c[2].copy()
-        packed = wake_grids(self.wakes, "far")
-        v = np.zeros((targets.shape[0], 3))
         grad = None
         if self.far_wake_gradient and tol:
+            packed = wake_grids(self.wakes, "far")
+            v = np.zeros((targets.shape[0], 3))
             grad = np.zeros((targets.shape[0], 3, 3))
             if packed[2].size and targets.shape[0]:
                 _kernels.grid_velocity_gradient(np.ascontiguousarray(targets), *packed,
                                                 self.core, self.rc ** 4, v, grad)
         else:
-            velocity_from_grids(targets, packed, self.core, out=v, rc=self.rc)
+            v = self._far_velocity_at(targets, surf)
         self.far_wake_full += 1
         self._far = (self._step_id, targets.copy(), v, grad)
         return v.copy()
+
+    def _far_velocity_at(self, targets, surf):
+        """Far-wake (rows >= 1) velocity at ``targets`` (nt, 3) lying on surfaces ``surf``
+        (nt,): exact, except that with ``far_wake_coarsening = (distance, factor)`` a wake
+        whose far part is at least ``distance`` from a surface's targets (bounding boxes)
+        acts on them through its rows merged ``factor`` at a time (:func:`coarse_wake`)."""
+        out = np.zeros((targets.shape[0], 3))
+        if self.far_coarse is None:
+            return velocity_from_grids(targets, wake_grids(self.wakes, "far"), self.core,
+                                       out=out, rc=self.rc)
+        dist, factor = self.far_coarse
+        if self._far_packs.get("step") != self._step_id:      # the far wake moved: repack
+            boxes = []
+            for w in self.wakes:
+                v = w.vertices[1:].reshape(-1, 3)
+                boxes.append((v.min(axis=0), v.max(axis=0)) if w.rows else None)
+            self._far_packs = {"step": self._step_id, "boxes": boxes}
+        cache = self._far_packs
+        # surfaces grouped by which wakes are far from their targets
+        groups: dict = {}
+        order = np.argsort(surf, kind="stable")
+        bounds = np.searchsorted(surf[order], np.arange(len(self.wakes) + 1))
+        for k in range(len(self.wakes)):
+            idx = order[bounds[k]:bounds[k + 1]]
+            if idx.size == 0:
+                continue
+            pts = targets[idx]
+            lo, hi = pts.min(axis=0), pts.max(axis=0)
+            far = tuple(b is not None and float(np.linalg.norm(
+                np.maximum(0.0, np.maximum(b[0] - hi, lo - b[1])))) >= dist
+                for b in cache["boxes"])
+            groups.setdefault(far, []).append(idx)
+        for far, parts in groups.items():
+            if far not in cache:
+                exact = [w for w, f in zip(self.wakes, far) if not f]
+                coarse = [coarse_wake(w, factor) for w, f in zip(self.wakes, far) if f]
+                cache[far] = [wake_grids(ws, "far") for ws in (exact, coarse) if ws]
+            idx = np.concatenate(parts) if len(parts) > 1 else parts[0]
+            pts = np.ascontiguousarray(targets[idx])
+            v = np.zeros((idx.size, 3))
+            for packed in cache[far]:
+                velocity_from_grids(pts, packed, self.core, out=v, rc=self.rc)
+            out[idx] = v
+        return out
 
     # ------------------------------------------------------------------ steady
     def steady(self, lattice: Lattice | None = None, t: float = 0.0,

@@ -29,15 +29,20 @@ from gustenv.sim.trim import TrimResult, trim
 from gustenv.structure import FrameMotion, Loads, NewmarkIntegrator, initial_state
 from gustenv.wind import UniformWind, WindField
 
-__all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS"]
+__all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_EXACT"]
 
 #: UVLM options of the coupled step (override with ``uvlm_options``): within a step's FSI
 #: iterations the far wake's induced velocity is reused at points that moved < 5 mm, and the
 #: step's first AIC factorisation and bound velocity matrix at lattices within 2 mm of a
-#: rigid motion of it. Measured on 40 steps of the flexible HALE in regular von Kármán
-#: turbulence against the exact UVLM (both 0): root moments within 0.06 N m (their range
-#: over the run: 374 N m in-plane, 119 N m out-of-plane), 80 -> 23 ms per step.
-UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 2e-3}
+#: rigid motion of it; a wake at least 3 m from a surface (the wing's at the tail, the
+#: tail's at the wing) acts on it through rows merged 4 at a time. Measured on 40 steps of
+#: the flexible HALE in regular von Kármán turbulence against the exact UVLM: root moments
+#: within 0.06 N m (their range over the run: 374 N m in-plane, 119 N m out-of-plane),
+#: 80 -> 22 ms per step.
+UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 2e-3, "far_wake_coarsening": (3.0, 4)}
+
+#: ``uvlm_options`` for exact UVLM solves in the coupled step.
+UVLM_EXACT = {"wake_reuse_tol": 0.0, "aic_reuse_tol": 0.0, "far_wake_coarsening": None}
 
 #: FSI iteration after which a step still not converged drops the quasi-Newton model's
 #: secant columns from earlier steps (typical steps converge in 4-7 iterations; under abrupt
@@ -122,8 +127,8 @@ class Simulation:
         to its own Newton tolerance at every FSI iteration (the classic partitioned scheme).
     uvlm_options : dict, optional
         Extra keyword arguments of :class:`gustenv.aero.UVLM` (e.g. ``smooth_core``), on top
-        of :data:`UVLM_DEFAULTS` (far-wake and AIC reuse within a step; pass
-        ``{"wake_reuse_tol": 0, "aic_reuse_tol": 0}`` for the exact solves).
+        of :data:`UVLM_DEFAULTS` (far-wake and AIC reuse within a step, distant wakes
+        coarsened; pass :data:`UVLM_EXACT` for exact solves).
     """
 
     def __init__(self, model: CoupledModel | str = "flexible", wind: WindField | None = None,
