@@ -286,12 +286,15 @@ class UVLM:
                                        out=out, rc=self.rc)
         dist, factor = self.far_coarse
         if self._far_packs.get("step") != self._step_id:      # the far wake moved: repack
-            boxes = []
-            for w in self.wakes:
-                v = w.vertices[1:].reshape(-1, 3)
-                boxes.append((v.min(axis=0), v.max(axis=0)) if w.rows else None)
-            self._far_packs = {"step": self._step_id, "boxes": boxes}
+            nw = len(self.wakes)
+            lo_w, hi_w = np.full((nw, 3), np.inf), np.full((nw, 3), -np.inf)
+            for i, w in enumerate(self.wakes):
+                if w.rows:
+                    v = w.vertices[1:].reshape(-1, 3)
+                    lo_w[i], hi_w[i] = v.min(axis=0), v.max(axis=0)
+            self._far_packs = {"step": self._step_id, "boxes": (lo_w, hi_w)}
         cache = self._far_packs
+        lo_w, hi_w = cache["boxes"]
         # surfaces grouped by which wakes are far from their targets
         groups: dict = {}
         order = np.argsort(surf, kind="stable")
@@ -301,10 +304,8 @@ class UVLM:
             if idx.size == 0:
                 continue
             pts = targets[idx]
-            lo, hi = pts.min(axis=0), pts.max(axis=0)
-            far = tuple(b is not None and float(np.linalg.norm(
-                np.maximum(0.0, np.maximum(b[0] - hi, lo - b[1])))) >= dist
-                for b in cache["boxes"])
+            gap = np.maximum(0.0, np.maximum(lo_w - pts.max(axis=0), pts.min(axis=0) - hi_w))
+            far = tuple(bool(f) for f in np.einsum("ij,ij->i", gap, gap) >= dist * dist)
             groups.setdefault(far, []).append(idx)
         for far, parts in groups.items():
             if far not in cache:

@@ -191,7 +191,8 @@ def coarse_wake(w: "Wake", factor: int) -> "Wake":
     if rows[-1] != k:
         rows.append(k)
     out.vertices = w.vertices[rows]
-    out.gamma = np.array([w.gamma[a:b].mean(axis=0) for a, b in zip(rows[:-1], rows[1:])])
+    starts = np.array(rows[:-1])
+    out.gamma = np.add.reduceat(w.gamma, starts, axis=0) / np.diff(rows)[:, None]
     return out
 
 
