@@ -1155,3 +1155,57 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
                         for x in range(3):
                             out_vel[t, x, r0 + c] = (S[a, x, j] - S[b, x, j] + H[a + 1, x, j]
                                                      - H[a, x, j])
+
+
+@njit(cache=True)
+def _rigid_precheck_impl(verts, probe, probe_d, ref, ref_r, tol):
+    """(ok, y, h): necessary conditions of a rigid motion ref -> verts (distances between the
+    probe vertices and from the centroid kept within tol), the centred vertices y and the
+    cross-covariance h = ref^T y of the fit."""
+    n = verts.shape[0]
+    k = probe.shape[0]
+    y = np.empty((n, 3))
+    h = np.zeros((3, 3))
+    for a in range(k):
+        for b in range(k):
+            d = 0.0
+            for x in range(3):
+                e = verts[probe[a], x] - verts[probe[b], x]
+                d += e * e
+            if abs(np.sqrt(d) - probe_d[a, b]) > tol:
+                return False, y, h
+    c = np.zeros(3)
+    for i in range(n):
+        for x in range(3):
+            c[x] += verts[i, x]
+    for x in range(3):
+        c[x] /= n
+    for i in range(n):
+        r2 = 0.0
+        for x in range(3):
+            y[i, x] = verts[i, x] - c[x]
+            r2 += y[i, x] * y[i, x]
+        if abs(np.sqrt(r2) - ref_r[i]) > tol:
+            return False, y, h
+        for p in range(3):
+            for q in range(3):
+                h[p, q] += ref[i, p] * y[i, q]
+    return True, y, h
+
+
+def rigid_precheck(verts, probe, probe_d, ref, ref_r, tol):
+    """Centred vertices and cross-covariance of a possible rigid motion ref -> verts, or
+    (None, None) when the probe distances or centroid distances change by more than tol."""
+    ok, y, h = _rigid_precheck_impl(verts, probe, probe_d, ref, ref_r, tol)
+    return (y, h) if ok else (None, None)
+
+
+@njit(cache=True)
+def max_fit_error(ref, rot, y):
+    """max |ref @ rot.T - y| (the rigid fit's largest coordinate error)."""
+    m = 0.0
+    for i in range(ref.shape[0]):
+        for p in range(3):
+            e = rot[p, 0] * ref[i, 0] + rot[p, 1] * ref[i, 1] + rot[p, 2] * ref[i, 2] - y[i, p]
+            m = max(m, abs(e))
+    return m

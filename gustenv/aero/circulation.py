@@ -126,20 +126,16 @@ class BoundSystem:
             return None
         extent = float(np.abs(ref).max())
         tol = max(self.reuse_tol, 1e-12 * extent)
-        # necessary conditions first: a rigid motion keeps the distances between a few
-        # spread-out vertices (O(1)), then every distance from the centroid (O(n))
-        k = self._probe
-        p = verts[k]
-        d = p[:, None, :] - p[None, :, :]
-        if np.abs(np.sqrt(np.einsum("ijk,ijk->ij", d, d)) - self._probe_d).max() > 2.0 * tol:
+        # necessary conditions first (a rigid motion keeps the distances between a few
+        # spread-out vertices, then every distance from the centroid), then the fit
+        y, h = _kernels.rigid_precheck(np.ascontiguousarray(verts), self._probe,
+                                       self._probe_d, self._ref, self._ref_r, 2.0 * tol)
+        if y is None:
             return None
-        y = verts - verts.mean(axis=0)
-        if np.abs(np.sqrt(np.einsum("ij,ij->i", y, y)) - self._ref_r).max() > 2.0 * tol:
-            return None
-        u, _, vt = np.linalg.svd(ref.T @ y)
+        u, _, vt = np.linalg.svd(h)
         det = np.sign(np.linalg.det(vt.T @ u.T))
         rot = vt.T @ np.diag([1.0, 1.0, det]) @ u.T
-        if np.abs(ref @ rot.T - y).max() <= tol:
+        if _kernels.max_fit_error(ref, rot, y) <= tol:
             return rot
         return None
 
