@@ -18,6 +18,7 @@ from dataclasses import dataclass
 from typing import Mapping
 
 import numpy as np
+from numba import njit
 
 from gustenv.aero import Lattice
 from gustenv.aero.control import apply_controls, deflect_grids
@@ -62,15 +63,6 @@ def _plan(model) -> _Plan:
     return plan
 
 
-def _cross(a, b):
-    """Row-wise a x b for (n, 3) arrays (cheaper than np.cross at these sizes)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
-
-
 def place_lattice(model, pos, rotmats, vel=None, omega=None,
                   deflections: Mapping[str, float | tuple] | None = None) -> Lattice:
     """The lattice of ``model`` on a beam state.
@@ -105,17 +97,37 @@ def lattice_grids(model, pos, rotmats, vel=None, omega=None) -> dict:
 
 def _stacked(plan, pos, rotmats, vel, omega):
     """All vertices and their velocities, (V, 3) each, surface after surface, row-major."""
-    n = plan.station_nodes
-    d = np.einsum("nij,nj->ni", rotmats[n], plan.chord_dirs)                   # (S, 3)
-    arm = plan.vertex_offset * d[plan.vertex_station]                          # (V, 3)
-    vnode = n[plan.vertex_station]
-    verts = pos[vnode] + arm
-    if vel is None and omega is None:
-        vels = np.zeros_like(verts)
-    else:
-        vels = np.zeros_like(verts) if vel is None else vel[vnode]
-        if omega is not None:
-            vels = vels + _cross(omega[vnode], arm)
+    nn = pos.shape[0]
+    z = np.zeros((nn, 3))
+    return _place(plan.station_nodes, plan.chord_dirs, plan.vertex_station,
+                  plan.vertex_offset[:, 0], np.ascontiguousarray(pos, dtype=np.float64),
+                  np.ascontiguousarray(rotmats, dtype=np.float64),
+                  z if vel is None else np.ascontiguousarray(vel, dtype=np.float64),
+                  z if omega is None else np.ascontiguousarray(omega, dtype=np.float64))
+
+
+@njit(cache=True)
+def _place(station_nodes, chord_dirs, vertex_station, vertex_offset, pos, rotmats, vel, omega):
+    """r = p_n + xi R_n d0 and v = v_n + omega_n x (r - p_n) for every vertex (module doc)."""
+    nv = vertex_station.shape[0]
+    verts = np.empty((nv, 3))
+    vels = np.empty((nv, 3))
+    for v in range(nv):
+        s = vertex_station[v]
+        n = station_nodes[s]
+        xi = vertex_offset[v]
+        a0 = xi * (rotmats[n, 0, 0] * chord_dirs[s, 0] + rotmats[n, 0, 1] * chord_dirs[s, 1]
+                   + rotmats[n, 0, 2] * chord_dirs[s, 2])
+        a1 = xi * (rotmats[n, 1, 0] * chord_dirs[s, 0] + rotmats[n, 1, 1] * chord_dirs[s, 1]
+                   + rotmats[n, 1, 2] * chord_dirs[s, 2])
+        a2 = xi * (rotmats[n, 2, 0] * chord_dirs[s, 0] + rotmats[n, 2, 1] * chord_dirs[s, 1]
+                   + rotmats[n, 2, 2] * chord_dirs[s, 2])
+        verts[v, 0] = pos[n, 0] + a0
+        verts[v, 1] = pos[n, 1] + a1
+        verts[v, 2] = pos[n, 2] + a2
+        vels[v, 0] = vel[n, 0] + omega[n, 1] * a2 - omega[n, 2] * a1
+        vels[v, 1] = vel[n, 1] + omega[n, 2] * a0 - omega[n, 0] * a2
+        vels[v, 2] = vel[n, 2] + omega[n, 0] * a1 - omega[n, 1] * a0
     return verts, vels
 
 
