@@ -1103,10 +1103,11 @@ def _block_segment_velocity(R, a0, a1, step, l2, core, core2, rc4, w):
 
 @njit(**_OPTS)
 def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, core, rc4,
-                               out_vel):
-    """The velocity matrix of :func:`grid_ring_influence` (``out_vel`` (nt, 3, nr) [1/m],
-    overwritten; same layout and result to round-off), vectorised over blocks of 16
-    targets."""
+                               out_vel_t):
+    """The velocity matrix of :func:`grid_ring_influence`, transposed: ``out_vel_t``
+    (nr, 3, nt) [1/m], overwritten (ring, component, target; the same values to round-off),
+    vectorised over blocks of 16 targets (the ring gather then writes 16 contiguous
+    targets at a time)."""
     nt = targets.shape[0]
     nv = verts.shape[1]
     core2 = core * core
@@ -1142,19 +1143,23 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
             st = cols[g] + 1
             _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, lc, core,
                                     core2, rc4, H)
-        for j in range(nb):
-            t = t0 + j
-            for g in range(rows.shape[0]):
-                st = cols[g] + 1
-                for i in range(rows[g]):
-                    a0 = vert_off[g] + i * st
-                    r0 = ring_off[g] + i * cols[g]
-                    for c in range(cols[g]):
-                        a = a0 + c
-                        b = a + st
-                        for x in range(3):
-                            out_vel[t, x, r0 + c] = (S[a, x, j] - S[b, x, j] + H[a + 1, x, j]
-                                                     - H[a, x, j])
+        for g in range(rows.shape[0]):
+            st = cols[g] + 1
+            for i in range(rows[g]):
+                a0 = vert_off[g] + i * st
+                r0 = ring_off[g] + i * cols[g]
+                for c in range(cols[g]):
+                    a = a0 + c
+                    b = a + st
+                    for x in range(3):
+                        if nb == _BLOCK:
+                            for j in range(_BLOCK):
+                                out_vel_t[r0 + c, x, t0 + j] = (S[a, x, j] - S[b, x, j]
+                                                                + H[a + 1, x, j] - H[a, x, j])
+                        else:
+                            for j in range(nb):
+                                out_vel_t[r0 + c, x, t0 + j] = (S[a, x, j] - S[b, x, j]
+                                                                + H[a + 1, x, j] - H[a, x, j])
 
 
 @njit(cache=True)

@@ -114,7 +114,7 @@ class BoundSystem:
         self._ref = None             # cached vertices, centred
         self._ref_r = None           # their distances from the centroid
         self._lu = None
-        self._bvel = None            # (nf * 3, nb) velocity matrix and the frame it is in
+        self._bvel = None            # (nb, 3 * nf) velocity matrix and the frame it is in
         self._bvel_rot = None
         self._last_aic = None        # (ring vertices, AIC) of the last unsteady assembly
         self.assemblies = 0
@@ -189,16 +189,17 @@ class BoundSystem:
         return lu
 
     def _velocity_matrix(self, lattice: Lattice) -> np.ndarray:
-        """(nf * 3, nb) velocity at the non-trailing segment midpoints per unit ring Γ."""
+        """(nb, 3 * nf) velocity at the non-trailing segment midpoints per unit ring Γ:
+        ``(gamma @ m).reshape(3, nf).T`` is the bound-induced velocity there (nf, 3)."""
         g = lattice.geometry
         force = ~g.trailing
         mids = np.ascontiguousarray(0.5 * (g.seg_a[force] + g.seg_b[force]))
         nb = lattice.n_panels
-        bvel = np.empty((mids.shape[0], 3, nb))
+        bvel = np.empty((nb, 3, mids.shape[0]))
         _kernels.grid_ring_velocity_blocked(mids, g.ring_verts, g.grid_off, g.grid_rows,
                                             g.grid_cols, g.offsets[:-1], self.core, self.rc4,
                                             bvel)
-        return bvel.reshape(-1, nb)
+        return bvel.reshape(nb, -1)
 
     def factor(self, lattice: Lattice, strip=None):
         """LU of the AIC of ``lattice`` (reused after a rigid motion).

@@ -216,7 +216,7 @@ class UVLM:
             v_mid += v_far[nc:]
             if reused is not None:
                 bvel, rot = reused
-                v_mid += (bvel @ gamma).reshape(-1, 3) @ rot.T
+                v_mid += (gamma @ bvel).reshape(3, -1).T @ rot.T
                 velocity_from_grids(mids, near, self.core, out=v_mid, rc=self.rc)
             else:
                 velocity_from_grids(mids, pack_extended(g, self.wakes, gamma), self.core,

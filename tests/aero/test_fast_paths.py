@@ -90,14 +90,15 @@ def test_grid_velocity_and_normalwash_match_reference():
     _kernels.grid_ring_influence(t, nrm, verts, off, rows, cols, ring_off, 1e-6, 0.0, ref,
                                  np.zeros((0, 3, 0)))
     np.testing.assert_allclose(aic, ref, rtol=1e-12, atol=1e-13)
-    for rc4 in (0.0, 0.05 ** 4):                             # velocity matrix, blocked
-        vel = np.empty((15, 3, 12))
-        _kernels.grid_ring_influence(t, nrm, verts, off, rows, cols, ring_off, 1e-6, rc4,
-                                     np.zeros((0, 0)), vel)
-        blk_vel = np.empty((15, 3, 12))
-        _kernels.grid_ring_velocity_blocked(t, verts, off, rows, cols, ring_off, 1e-6, rc4,
+    for nt, rc4 in ((15, 0.0), (40, 0.0), (40, 0.05 ** 4)):  # velocity matrix, blocked
+        tt = rng.uniform(-1, 4, (nt, 3))
+        vel = np.empty((nt, 3, 12))
+        _kernels.grid_ring_influence(tt, np.zeros((nt, 3)), verts, off, rows, cols, ring_off,
+                                     1e-6, rc4, np.zeros((0, 0)), vel)
+        blk_vel = np.empty((12, 3, nt))                      # (ring, component, target)
+        _kernels.grid_ring_velocity_blocked(tt, verts, off, rows, cols, ring_off, 1e-6, rc4,
                                             blk_vel)
-        np.testing.assert_allclose(blk_vel, vel, rtol=1e-12, atol=1e-13)
+        np.testing.assert_allclose(blk_vel.transpose(2, 1, 0), vel, rtol=1e-12, atol=1e-13)
     blk = np.empty((15, 12))
     assert _kernels.grid_normalwash_blocked(t, nrm, verts, off, rows, cols, ring_off, 1e-6,
                                             0.0, blk) == -1
