@@ -141,11 +141,21 @@ def _fly(args) -> int:
     rec = Recorder(aircraft=args.aircraft, wind=args.wind, case=args.case,
                    seed=-1 if args.seed is None else args.seed, dt=args.dt,
                    airspeed=args.airspeed, duration=args.duration)
+    stamps = []                      # wall clock at the start of steps 1 and 2
+
+    def hold(_sim):                  # controls callback: hold the trim, note the time
+        if len(stamps) < 2:
+            stamps.append(time.perf_counter())
+        return None
+
     t0 = time.perf_counter()
-    sim.run(args.duration, recorder=rec, progress=not args.quiet)
+    sim.run(args.duration, controls=hold, recorder=rec, progress=not args.quiet)
     wall = time.perf_counter() - t0
     a = rec.arrays()
-    print(f"flew {sim.t:.2f} s in {wall:.1f} s ({sim.t / wall:.3f} simulated s per wall s, "
+    first = stamps[1] - stamps[0] if len(stamps) == 2 else wall
+    rest = max(wall - first, 1e-9)
+    print(f"flew {sim.t:.2f} s in {wall:.1f} s (first step {first:.1f} s, incl. any one-time "
+          f"numba compilation; then {(sim.t - sim.dt) / rest:.2f} simulated s per wall s; "
           f"{np.mean(sim.fsi_history):.1f} FSI iterations per step)")
     from gustenv.analysis import plot_run, summary
 
