@@ -874,53 +874,75 @@ def grid_normalwash(targets, normals, verts, vert_off, rows, cols, ring_off, cor
     return hit
 
 
-_BLOCK = 16      # targets per SIMD block of grid_velocity_blocked
+_BLOCK = 16      # targets per SIMD block of the *_blocked kernels
+
+
+@njit(inline="always", **_OPTS)
+def _block_vectors(targets, t0, vx, vy, vz, R, tp):
+    """Relative vectors (x, y, z, |r|) from every vertex to the targets t0 .. t0 + 15 into R
+    (nv, 4, _BLOCK) (tp: (3, _BLOCK) scratch); a short last block repeats target t0.
+    Returns the block's size."""
+    nb = min(_BLOCK, targets.shape[0] - t0)
+    for j in range(_BLOCK):
+        jj = t0 + j if j < nb else t0
+        tp[0, j] = targets[jj, 0]
+        tp[1, j] = targets[jj, 1]
+        tp[2, j] = targets[jj, 2]
+    for v in range(vx.shape[0]):
+        for j in range(_BLOCK):
+            ax = tp[0, j] - vx[v]
+            ay = tp[1, j] - vy[v]
+            az = tp[2, j] - vz[v]
+            R[v, 0, j] = ax
+            R[v, 1, j] = ay
+            R[v, 2, j] = az
+            R[v, 3, j] = np.sqrt(ax * ax + ay * ay + az * az)
+    return nb
+
+
+@njit(inline="always", **_OPTS)
+def _block_pair(R, a, b, j, la, lr, core, rc4):
+    """Biot–Savart of the unit segment a -> b at target j of a block: (k, c) with the velocity
+    k c [1/m], c = r1 x r2; zero within the cut-off (la = core^2 l^2, lr = rc^4 l^4)."""
+    cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
+    cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
+    cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
+    c2 = cx * cx + cy * cy + cz * cz
+    n1 = R[a, 3, j]
+    n2 = R[b, 3, j]
+    nn = n1 * n2
+    den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
+                + R[a, 2, j] * R[b, 2, j])
+    ok = (c2 > la) & (n1 > core) & (n2 > core)
+    k = _INV_4PI * (n1 + n2) / den if ok else 0.0
+    if rc4 > 0.0:
+        k = k * c2 / np.sqrt(c2 * c2 + lr) if ok else 0.0
+    return k, cx, cy, cz
 
 
 @njit(inline="always", **_OPTS)
 def _block_pairs(R, a0, a1, step, g, l2, core, core2, rc4, ux, uy, uz):
-    """Accumulate, for one block of targets, the segments a -> a + step for a in [a0, a1),
-    from the block's relative vectors R (nv, 4, _BLOCK) = (x, y, z, |r|) per vertex. The
-    smooth core (rc4 > 0) takes a separate loop so the plain one vectorises."""
+    """Accumulate the velocity of the segments a -> a + step (circulation g[a]), a in
+    [a0, a1), at one block of targets. The smooth core takes its own loop so the plain one
+    vectorises."""
     for a in range(a0, a1):
         ga = g[a]
         if ga == 0.0:
             continue
-        b = a + step
         la = core2 * l2[a]
         if rc4 > 0.0:
             lr = rc4 * l2[a] * l2[a]
             for j in range(_BLOCK):
-                cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-                cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-                cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-                c2 = cx * cx + cy * cy + cz * cz
-                n1 = R[a, 3, j]
-                n2 = R[b, 3, j]
-                nn = n1 * n2
-                den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                            + R[a, 2, j] * R[b, 2, j])
-                ok = (c2 > la) & (n1 > core) & (n2 > core)
-                k = ga * (n1 + n2) * c2 / (den * np.sqrt(c2 * c2 + lr)) if ok else 0.0
-                ux[j] += k * cx
-                uy[j] += k * cy
-                uz[j] += k * cz
+                k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
+                ux[j] += ga * k * cx
+                uy[j] += ga * k * cy
+                uz[j] += ga * k * cz
         else:
             for j in range(_BLOCK):
-                cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-                cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-                cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-                c2 = cx * cx + cy * cy + cz * cz
-                n1 = R[a, 3, j]
-                n2 = R[b, 3, j]
-                nn = n1 * n2
-                den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                            + R[a, 2, j] * R[b, 2, j])
-                ok = (c2 > la) & (n1 > core) & (n2 > core)
-                k = ga * (n1 + n2) / den if ok else 0.0
-                ux[j] += k * cx
-                uy[j] += k * cy
-                uz[j] += k * cz
+                k, cx, cy, cz = _block_pair(R, a, a + step, j, la, 0.0, core, 0.0)
+                ux[j] += ga * k * cx
+                uy[j] += ga * k * cy
+                uz[j] += ga * k * cz
 
 
 @njit(**_OPTS)
@@ -929,36 +951,16 @@ def grid_velocity_blocked(targets, verts, vert_off, rows, cols, g_span, g_chord,
     result to round-off, ~2.5x faster on AVX2): per block the relative vectors to every
     vertex are formed once, then every segment is evaluated for the 16 targets at once.
     """
-    nt = targets.shape[0]
     nv = verts.shape[1]
     core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
     ls, lc = _grid_lengths(verts, vert_off, rows, cols)
     R = np.empty((nv, 4, _BLOCK))
+    tp = np.empty((3, _BLOCK))
     ux = np.empty(_BLOCK)
     uy = np.empty(_BLOCK)
     uz = np.empty(_BLOCK)
-    tx = np.empty(_BLOCK)
-    ty = np.empty(_BLOCK)
-    tz = np.empty(_BLOCK)
-    for t0 in range(0, nt, _BLOCK):
-        nb = min(_BLOCK, nt - t0)
-        for j in range(_BLOCK):
-            jj = t0 + j if j < nb else t0        # pad the last block with its first target
-            tx[j] = targets[jj, 0]
-            ty[j] = targets[jj, 1]
-            tz[j] = targets[jj, 2]
-        for v in range(nv):
-            for j in range(_BLOCK):
-                ax = tx[j] - vx[v]
-                ay = ty[j] - vy[v]
-                az = tz[j] - vz[v]
-                R[v, 0, j] = ax
-                R[v, 1, j] = ay
-                R[v, 2, j] = az
-                R[v, 3, j] = np.sqrt(ax * ax + ay * ay + az * az)
+    for t0 in range(0, targets.shape[0], _BLOCK):
+        nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
         ux[:] = 0.0
         uy[:] = 0.0
         uz[:] = 0.0
@@ -967,11 +969,11 @@ def grid_velocity_blocked(targets, verts, vert_off, rows, cols, g_span, g_chord,
         for g in range(rows.shape[0]):
             st = cols[g] + 1
             _block_pairs(R, vert_off[g], vert_off[g] + rows[g] * st, st, g_chord, lc, core,
-                          core2, rc4, ux, uy, uz)
+                         core2, rc4, ux, uy, uz)
         for j in range(nb):
-            out[t0 + j, 0] += _INV_4PI * ux[j]
-            out[t0 + j, 1] += _INV_4PI * uy[j]
-            out[t0 + j, 2] += _INV_4PI * uz[j]
+            out[t0 + j, 0] += ux[j]
+            out[t0 + j, 1] += uy[j]
+            out[t0 + j, 2] += uz[j]
 
 
 @njit(inline="always", **_OPTS)
@@ -979,68 +981,37 @@ def _block_normalwash(R, N, a0, a1, step, l2, core, core2, rc4, w, zero):
     """Normal-wash of the unit segments a -> a + step, a in [a0, a1), at one block of
     targets (normals N (3, _BLOCK)) into w (nv, _BLOCK); counts cut-off pairs in zero."""
     for a in range(a0, a1):
-        b = a + step
         la = core2 * l2[a]
         lr = rc4 * l2[a] * l2[a]
         for j in range(_BLOCK):
-            cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-            cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-            cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-            c2 = cx * cx + cy * cy + cz * cz
-            n1 = R[a, 3, j]
-            n2 = R[b, 3, j]
-            nn = n1 * n2
-            den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                        + R[a, 2, j] * R[b, 2, j])
-            ok = (c2 > la) & (n1 > core) & (n2 > core)
-            k = _INV_4PI * (n1 + n2) / den if ok else 0.0
-            if rc4 > 0.0:
-                k = k * c2 / np.sqrt(c2 * c2 + lr) if ok else 0.0
+            k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
             w[a, j] = k * (cx * N[0, j] + cy * N[1, j] + cz * N[2, j])
-            zero[j] += 0.0 if ok else 1.0
+            zero[j] += 1.0 if k == 0.0 else 0.0
 
 
 @njit(**_OPTS)
 def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4,
                             out):
     """:func:`grid_normalwash` vectorised over blocks of 16 targets (same arguments, result
-    and crossing report; ~2.5x faster on AVX2)."""
-    nt = targets.shape[0]
+    and crossing report)."""
     nv = verts.shape[1]
     core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
     ls, lc = _grid_lengths(verts, vert_off, rows, cols)
     R = np.empty((nv, 4, _BLOCK))
+    tp = np.empty((3, _BLOCK))
     N = np.empty((3, _BLOCK))
     ws = np.zeros((nv, _BLOCK))
     wc = np.zeros((nv, _BLOCK))
     zero = np.empty(_BLOCK)
-    tx = np.empty(_BLOCK)
-    ty = np.empty(_BLOCK)
-    tz = np.empty(_BLOCK)
     hit = -1
-    for t0 in range(0, nt, _BLOCK):
-        nb = min(_BLOCK, nt - t0)
+    for t0 in range(0, targets.shape[0], _BLOCK):
+        nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
         for j in range(_BLOCK):
             jj = t0 + j if j < nb else t0
-            tx[j] = targets[jj, 0]
-            ty[j] = targets[jj, 1]
-            tz[j] = targets[jj, 2]
             N[0, j] = normals[jj, 0]
             N[1, j] = normals[jj, 1]
             N[2, j] = normals[jj, 2]
             zero[j] = 0.0
-        for v in range(nv):
-            for j in range(_BLOCK):
-                ax = tx[j] - vx[v]
-                ay = ty[j] - vy[v]
-                az = tz[j] - vz[v]
-                R[v, 0, j] = ax
-                R[v, 1, j] = ay
-                R[v, 2, j] = az
-                R[v, 3, j] = np.sqrt(ax * ax + ay * ay + az * az)
         if nv > 1:
             _block_normalwash(R, N, 0, nv - 1, 1, ls, core, core2, rc4, ws, zero)
         for g in range(rows.shape[0]):
@@ -1079,23 +1050,10 @@ def _block_segment_velocity(R, a0, a1, step, l2, core, core2, rc4, w):
     """Velocity per unit circulation of the segments a -> a + step, a in [a0, a1), at one
     block of targets, into w (nv, 3, _BLOCK)."""
     for a in range(a0, a1):
-        b = a + step
         la = core2 * l2[a]
         lr = rc4 * l2[a] * l2[a]
         for j in range(_BLOCK):
-            cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-            cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-            cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-            c2 = cx * cx + cy * cy + cz * cz
-            n1 = R[a, 3, j]
-            n2 = R[b, 3, j]
-            nn = n1 * n2
-            den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                        + R[a, 2, j] * R[b, 2, j])
-            ok = (c2 > la) & (n1 > core) & (n2 > core)
-            k = _INV_4PI * (n1 + n2) / den if ok else 0.0
-            if rc4 > 0.0:
-                k = k * c2 / np.sqrt(c2 * c2 + lr) if ok else 0.0
+            k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
             w[a, 0, j] = k * cx
             w[a, 1, j] = k * cy
             w[a, 2, j] = k * cz
@@ -1108,35 +1066,15 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
     (nr, 3, nt) [1/m], overwritten (ring, component, target; the same values to round-off),
     vectorised over blocks of 16 targets (the ring gather then writes 16 contiguous
     targets at a time)."""
-    nt = targets.shape[0]
     nv = verts.shape[1]
     core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
     ls, lc = _grid_lengths(verts, vert_off, rows, cols)
     R = np.empty((nv, 4, _BLOCK))
+    tp = np.empty((3, _BLOCK))
     S = np.zeros((nv, 3, _BLOCK))
     H = np.zeros((nv, 3, _BLOCK))
-    tx = np.empty(_BLOCK)
-    ty = np.empty(_BLOCK)
-    tz = np.empty(_BLOCK)
-    for t0 in range(0, nt, _BLOCK):
-        nb = min(_BLOCK, nt - t0)
-        for j in range(_BLOCK):
-            jj = t0 + j if j < nb else t0
-            tx[j] = targets[jj, 0]
-            ty[j] = targets[jj, 1]
-            tz[j] = targets[jj, 2]
-        for v in range(nv):
-            for j in range(_BLOCK):
-                ax = tx[j] - vx[v]
-                ay = ty[j] - vy[v]
-                az = tz[j] - vz[v]
-                R[v, 0, j] = ax
-                R[v, 1, j] = ay
-                R[v, 2, j] = az
-                R[v, 3, j] = np.sqrt(ax * ax + ay * ay + az * az)
+    for t0 in range(0, targets.shape[0], _BLOCK):
+        nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
         if nv > 1:
             _block_segment_velocity(R, 0, nv - 1, 1, ls, core, core2, rc4, S)
         for g in range(rows.shape[0]):
@@ -1152,7 +1090,7 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
                     a = a0 + c
                     b = a + st
                     for x in range(3):
-                        if nb == _BLOCK:
+                        if nb == _BLOCK:        # constant trip count: vectorised stores
                             for j in range(_BLOCK):
                                 out_vel_t[r0 + c, x, t0 + j] = (S[a, x, j] - S[b, x, j]
                                                                 + H[a + 1, x, j] - H[a, x, j])
