@@ -8,7 +8,8 @@ control_dt = dt (real time or better); reset <= 1 s with a warm cache.
 Per source: "first reset" includes the turbulence synthesis for a new seed (and, for the first
 source, the trim: its time is reported separately, then it comes from the cache); "warm reset"
 is the median of ``--resets`` resets drawing a cached realisation (turbulence_pool = 1);
-steps/s is ``--steps`` zero-action steps (open loop) divided by their wall time, median of
+steps/s is ``--steps`` zero-action steps (open loop; ``--random-actions``: uniform random actions,
+an untrained policy) divided by their wall time, median of
 ``--repeat`` runs. A step that fails to converge ends the run early and is reported.
 """
 
@@ -31,7 +32,7 @@ import numpy as np  # noqa: E402
 SMALL = dict(wing_elements=(3, 1), fuselage_elements=1, fin_elements=1, tail_elements=1)
 
 
-def bench_source(name, kwargs, steps, resets, repeat):
+def bench_source(name, kwargs, steps, resets, repeat, random_actions=False):
     from gustenv.envs import HALEEnv
 
     t0 = time.perf_counter()
@@ -47,13 +48,16 @@ def bench_source(name, kwargs, steps, resets, repeat):
         warm.append(time.perf_counter() - t0)
     rates, ends = [], []
     zero = np.zeros(env.action_space.shape, np.float32)
+    rng = np.random.default_rng(0)
     for r in range(repeat):
         env.reset(seed=0)
         n = 0
         t0 = time.perf_counter()
         end = ""
         while n < steps:
-            *_, term, trunc, info = env.step(zero)
+            action = (rng.uniform(-1, 1, zero.shape).astype(np.float32) if random_actions
+                      else zero)
+            *_, term, trunc, info = env.step(action)
             n += 1
             if term or trunc:
                 end = info["termination_reason"] or info["truncation_reason"]
@@ -73,6 +77,8 @@ def main(argv=None):
     p.add_argument("--repeat", type=int, default=1)
     p.add_argument("--case", default="mild")
     p.add_argument("--les-field", default=None, help="also time an LES field file")
+    p.add_argument("--random-actions", action="store_true",
+                   help="uniform random actions every step (an untrained policy) instead of 0")
     args = p.parse_args(argv)
 
     from gustenv.aircraft import hale
@@ -96,7 +102,8 @@ def main(argv=None):
                    ("kaimal", dict(turbulence="kaimal"))]
         if args.les_field:
             sources.append(("les", dict(turbulence="les", les_field=args.les_field)))
-        rows = [bench_source(n, {**base, **kw}, args.steps, args.resets, args.repeat)
+        rows = [bench_source(n, {**base, **kw}, args.steps, args.resets, args.repeat,
+                             args.random_actions)
                 for n, kw in sources]
     print(f"gustenv/HALE-v0 ({'small test aircraft' if args.small else 'default HALE'}, case "
           f"{args.case}, dt = control_dt = 0.025 s), {machine()}")
