@@ -33,13 +33,14 @@ __all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_EXACT"]
 
 #: UVLM options of the coupled step (override with ``uvlm_options``): within a step's FSI
 #: iterations the far wake's induced velocity is reused at points that moved < 5 mm, and the
-#: step's first AIC factorisation and bound velocity matrix at lattices within 2 mm of a
+#: step's first AIC factorisation and bound velocity matrix at lattices within 5 mm of a
 #: rigid motion of it; a wake at least 3 m from a surface (the wing's at the tail, the
-#: tail's at the wing) acts on it through rows merged 4 at a time. Measured on 40 steps of
-#: the flexible HALE in regular von Kármán turbulence against the exact UVLM: root moments
-#: within 0.06 N m (their range over the run: 374 N m in-plane, 119 N m out-of-plane),
-#: 80 -> 22 ms per step.
-UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 2e-3, "far_wake_coarsening": (3.0, 4)}
+#: tail's at the wing) acts on it through rows merged 4 at a time. Measured on the flexible
+#: HALE in regular von Kármán turbulence against the exact UVLM: root moments within
+#: 0.07 N m over 40 open-loop steps (ranges 374 N m in-plane, 119 N m out-of-plane) and
+#: within 0.16 N m over 100 steps of random elevator/aileron commands (ranges 508 / 164 N m);
+#: 80 -> 19 ms per step.
+UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 5e-3, "far_wake_coarsening": (3.0, 4)}
 
 #: ``uvlm_options`` for exact UVLM solves in the coupled step.
 UVLM_EXACT = {"wake_reuse_tol": 0.0, "aic_reuse_tol": 0.0, "far_wake_coarsening": None}

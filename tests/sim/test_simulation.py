@@ -133,7 +133,7 @@ def test_single_newton_correction_per_fsi_iteration_matches_the_converged_beam(s
 
 def test_default_uvlm_reuse_matches_the_exact_solves(sharpy_trim):
     """The coupled step's UVLM defaults (far-wake reuse within 5 mm, AIC/velocity-matrix reuse
-    within 2 mm of a rigid motion, within a step's FSI iterations; wakes 3 m or more from a
+    within 5 mm of a rigid motion, within a step's FSI iterations; wakes 3 m or more from a
     surface coarsened 4x) against exact solves (UVLM_EXACT): through 1 s of regular von Kármán turbulence the root moments agree
     to 2e-4 of the root OOP moment (measured 3e-5 on the flexible aircraft)."""
     from gustenv.wind import von_karman
