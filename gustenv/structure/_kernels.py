@@ -76,6 +76,20 @@ def _triads(qs, q0e):
     return qm, phi
 
 
+@njit(inline="always", cache=True)
+def _triads_stack(qs, q0e):
+    """:func:`_triads` without allocation (tuples on the stack): the 3 nodal triad
+    quaternions and the relative CRVs of the end nodes to the middle one."""
+    qm0 = fm.qmul((qs[0, 0], qs[0, 1], qs[0, 2], qs[0, 3]),
+                  (q0e[0, 0] + 0j, q0e[0, 1] + 0j, q0e[0, 2] + 0j, q0e[0, 3] + 0j))
+    qm1 = fm.qmul((qs[1, 0], qs[1, 1], qs[1, 2], qs[1, 3]),
+                  (q0e[1, 0] + 0j, q0e[1, 1] + 0j, q0e[1, 2] + 0j, q0e[1, 3] + 0j))
+    qm2 = fm.qmul((qs[2, 0], qs[2, 1], qs[2, 2], qs[2, 3]),
+                  (q0e[2, 0] + 0j, q0e[2, 1] + 0j, q0e[2, 2] + 0j, q0e[2, 3] + 0j))
+    qrc = fm.qconj(qm1)
+    return qm0, qm1, qm2, fm.qlog(fm.qmul(qrc, qm0)), fm.qlog(fm.qmul(qrc, qm2))
+
+
 @njit(cache=True)
 def raw_strains(xs, qs, q0e, jac):
     """Raw strain measures ``[Lambda^T x', T(phi) phi']`` at the 2 stiffness Gauss points.
@@ -136,15 +150,7 @@ def element_residual_fast(xs, qs, vs, acs, ws, als, q0e, jk, eps0, cmat, jm, mse
     """
     for k in range(18):
         r[k] = 0.0
-    qm0 = fm.qmul((qs[0, 0], qs[0, 1], qs[0, 2], qs[0, 3]),
-                  (q0e[0, 0] + 0j, q0e[0, 1] + 0j, q0e[0, 2] + 0j, q0e[0, 3] + 0j))
-    qm1 = fm.qmul((qs[1, 0], qs[1, 1], qs[1, 2], qs[1, 3]),
-                  (q0e[1, 0] + 0j, q0e[1, 1] + 0j, q0e[1, 2] + 0j, q0e[1, 3] + 0j))
-    qm2 = fm.qmul((qs[2, 0], qs[2, 1], qs[2, 2], qs[2, 3]),
-                  (q0e[2, 0] + 0j, q0e[2, 1] + 0j, q0e[2, 2] + 0j, q0e[2, 3] + 0j))
-    qrc = fm.qconj(qm1)
-    p0 = fm.qlog(fm.qmul(qrc, qm0))
-    p2 = fm.qlog(fm.qmul(qrc, qm2))
+    qm0, qm1, qm2, p0, p2 = _triads_stack(qs, q0e)
     x0, x1, x2 = _v(xs, 0), _v(xs, 1), _v(xs, 2)
     if mode & STIFF:
         for g in range(2):
@@ -280,15 +286,7 @@ def translational_columns(xs, qs, q0e, jk, eps0, cmat, jm, msec_m, msec_c, mode,
         for k in range(3):
             for c in range(3):
                 jel[m, 6 * k + c] = 0.0
-    qm0 = fm.qmul((qs[0, 0], qs[0, 1], qs[0, 2], qs[0, 3]),
-                  (q0e[0, 0] + 0j, q0e[0, 1] + 0j, q0e[0, 2] + 0j, q0e[0, 3] + 0j))
-    qm1 = fm.qmul((qs[1, 0], qs[1, 1], qs[1, 2], qs[1, 3]),
-                  (q0e[1, 0] + 0j, q0e[1, 1] + 0j, q0e[1, 2] + 0j, q0e[1, 3] + 0j))
-    qm2 = fm.qmul((qs[2, 0], qs[2, 1], qs[2, 2], qs[2, 3]),
-                  (q0e[2, 0] + 0j, q0e[2, 1] + 0j, q0e[2, 2] + 0j, q0e[2, 3] + 0j))
-    qrc = fm.qconj(qm1)
-    p0 = fm.qlog(fm.qmul(qrc, qm0))
-    p2 = fm.qlog(fm.qmul(qrc, qm2))
+    qm0, qm1, qm2, p0, p2 = _triads_stack(qs, q0e)
     lam = np.empty((3, 3))
     amat = np.empty((3, 3))
     bmat = np.empty((3, 3))
