@@ -10,6 +10,7 @@ panel or wake vertex.
 
 from __future__ import annotations
 
+from itertools import accumulate
 from typing import Callable, Sequence
 
 import numpy as np
@@ -82,18 +83,31 @@ class Background:
         if self._f is None:
             return [np.zeros((n, 3)) for n in sizes]
         pts = np.concatenate([b.points for b in blocks]) if blocks else np.zeros((0, 3))
+        v = self.sample_stacked(pts, blocks, t)
+        ends = list(accumulate(sizes))
+        return [v[e - n:e] for n, e in zip(sizes, ends)]
+
+    def sample_stacked(self, points: np.ndarray, blocks: Sequence[PointBlock],
+                       t: float) -> np.ndarray:
+        """Velocities (n, 3) [m/s] at ``points``, the blocks' points stacked in order, at time
+        ``t`` [s] (for a caller that keeps its points stacked: no concatenation or split).
+        Raises as :meth:`sample`; the blocks only serve to name the offending point."""
+        if self._f is None:
+            return np.zeros(points.shape)
         try:
-            v = self._call(pts, t)
+            v = self._call(points, t)
         except Exception as exc:  # noqa: BLE001 - re-raised below with the offending point
             self._locate_failure(blocks, t, exc)
             raise  # the flow failed on the batch but on no single point: original error
-        bad = ~np.isfinite(v).all(axis=1)
-        if bad.any():
-            i = int(np.argmax(bad))
-            k, loc = self._block_of(sizes, i)
-            raise ValueError(f"background flow is not finite at {blocks[k].describe(loc)}, "
-                             f"point {pts[i].tolist()} m, t = {t!r} s: velocity {v[i].tolist()}")
-        return np.split(v, np.cumsum(sizes)[:-1])
+        if not np.isfinite(v.sum()):              # cheap test first; locate only on failure
+            bad = ~np.isfinite(v).all(axis=1)
+            if bad.any():
+                i = int(np.argmax(bad))
+                k, loc = self._block_of([b.points.shape[0] for b in blocks], i)
+                raise ValueError(f"background flow is not finite at "
+                                 f"{blocks[k].describe(loc)}, point {points[i].tolist()} m, "
+                                 f"t = {t!r} s: velocity {v[i].tolist()}")
+        return v
 
     @staticmethod
     def _block_of(sizes, i):

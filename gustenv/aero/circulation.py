@@ -15,7 +15,7 @@ import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 from scipy.linalg.lapack import dgetrs as _getrs
 
-from gustenv.aero import _kernels
+from gustenv.aero import _fastpath, _kernels
 from gustenv.aero.lattice import Lattice, grid_segments
 
 __all__ = ["BoundSystem", "segment_gamma", "velocity_from_segments", "wake_strip_segments"]
@@ -124,17 +124,14 @@ class BoundSystem:
         ref = self._ref
         if self.reuse_tol is None or ref is None or ref.shape != verts.shape:
             return None
-        extent = float(np.abs(ref).max())
-        tol = max(self.reuse_tol, 1e-12 * extent)
+        tol = max(self.reuse_tol, 1e-12 * self._ref_extent)
         # necessary conditions first (a rigid motion keeps the distances between a few
         # spread-out vertices, then every distance from the centroid), then the fit
         y, h = _kernels.rigid_precheck(np.ascontiguousarray(verts), self._probe,
                                        self._probe_d, self._ref, self._ref_r, 2.0 * tol)
         if y is None:
             return None
-        u, _, vt = np.linalg.svd(h)
-        det = np.sign(np.linalg.det(vt.T @ u.T))
-        rot = vt.T @ np.diag([1.0, 1.0, det]) @ u.T
+        rot = _fastpath.kabsch_rotation(h)
         if _kernels.max_fit_error(ref, rot, y) <= tol:
             return rot
         return None
@@ -142,6 +139,7 @@ class BoundSystem:
     def _set_reference(self, verts: np.ndarray):
         y = verts - verts.mean(axis=0)
         self._ref, self._ref_r = y, np.sqrt(np.einsum("ij,ij->i", y, y))
+        self._ref_extent = float(np.abs(y).max())
         self._probe = np.unique(np.linspace(0, verts.shape[0] - 1, 8).astype(np.int64))
         p = verts[self._probe]
         d = p[:, None, :] - p[None, :, :]

@@ -18,13 +18,15 @@ positive lift. Flipping the column order flips both, so the physics never depend
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
+from itertools import accumulate
 from typing import Mapping, Sequence
 
 import numpy as np
 
-from gustenv.aero import _geometry
+from gustenv.aero import _fastpath, _geometry
 
 __all__ = ["Surface", "Lattice", "LatticeGeometry", "grid_segments", "cross"]
 
@@ -319,6 +321,17 @@ class LatticeGeometry:
         Packed layout: first vertex, rings per column (M) and per row (N) of each surface.
     seg_off : (n_surf+1,) int64
         Segment index ranges of the surfaces (segments are stored surface by surface).
+    force_seg : (nf,) int64
+        The force-carrying (non-trailing) segments, whose midpoints are the force points.
+    targets : (nb + nf, 3) float64
+        The points where a solve needs the flow [m]: the collocation points (``colloc`` is
+        a view of the first nb rows), then the force points (``force_points``, the rest).
+    target_surface : (nb + nf,) int64
+        Surface index of every target.
+    force_vel : (nf, 3) float64
+        Body velocity at the force points [m/s] (``seg_vel[force_seg]``).
+    shapes : ((M, N), ...)
+        Surface sizes.
     """
 
     offsets: np.ndarray
@@ -345,12 +358,33 @@ class LatticeGeometry:
     grid_rows: np.ndarray = None
     grid_cols: np.ndarray = None
     seg_off: np.ndarray = None
+    force_seg: np.ndarray = None
+    targets: np.ndarray = None
+    target_surface: np.ndarray = None
+    force_vel: np.ndarray = None
+    shapes: tuple = ()
+
+    @property
+    def force_points(self) -> np.ndarray:
+        """Midpoints (nf, 3) of the force-carrying segments [m] (a view of ``targets``)."""
+        return self.targets[self.colloc.shape[0]:]
 
 
 @lru_cache(maxsize=32)
 def _topology(shapes: tuple) -> dict:
-    """Segment bookkeeping of a lattice with surface sizes ``shapes`` (cached)."""
-    return _geometry.segment_topology(shapes)
+    """Segment bookkeeping of a lattice with surface sizes ``shapes`` (cached), with the
+    force-carrying segments and the surface of every solve target."""
+    top = dict(_geometry.segment_topology(shapes))
+    force = np.flatnonzero(~top["tr"])
+    panels = np.repeat(np.arange(len(shapes)), [m * n for m, n in shapes])
+    top["force"] = force
+    ends = list(accumulate((m + 1) * (n + 1) for m, n in shapes))
+    top["grids"] = [(e - (m + 1) * (n + 1), e, (m + 1, n + 1, 3))       # vertex range, shape
+                    for e, (m, n) in zip(ends, shapes)]
+    top["target_surface"] = np.concatenate([panels, top["ss"][force]])
+    for k in ("force", "target_surface"):
+        top[k].setflags(write=False)
+    return top
 
 
 def _ring_grid(P: np.ndarray) -> np.ndarray:
@@ -378,14 +412,16 @@ class Lattice:
         for s in surfaces:
             if not isinstance(s, Surface):
                 raise ValueError(f"lattice entries must be Surface objects; got {type(s)!r}")
-        names = [s.name for s in surfaces]
-        dup = {n for n in names if names.count(n) > 1}
-        if dup:
+        names = tuple(s.name for s in surfaces)
+        if len(set(names)) < len(names):
+            dup = {n for n in names if names.count(n) > 1}
             raise ValueError(f"surface names must be unique; repeated: {sorted(dup)}")
         self.surfaces = surfaces
-        self.names = tuple(names)
-        sizes = [s.m * s.n for s in surfaces]
-        self.offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
+        self.names = names
+        self._shapes = tuple((s.vertices.shape[0] - 1, s.vertices.shape[1] - 1)
+                             for s in surfaces)
+        self.offsets = np.array([0, *accumulate(m * n for m, n in self._shapes)],
+                                dtype=np.int64)
         self._geometry = None
         self._stacked = None         # (P, V) (nv, 3) when built by from_stacked
 
@@ -419,7 +455,7 @@ class Lattice:
             raise ValueError(f"stacked vertices and velocities must have shape ({nv}, 3) for "
                              f"the layout {layout}; got {P.shape} and {V.shape}")
         for what, a in (("vertices", P), ("velocities", V)):
-            if not np.isfinite(a.sum()):
+            if not math.isfinite(a.sum()):       # cheap test first; locate only on failure
                 i = int(np.argmax(~np.isfinite(a).all(axis=1)))
                 o = 0
                 for name, (r, c) in layout:
@@ -450,7 +486,7 @@ class Lattice:
     @property
     def shapes(self) -> tuple:
         """((M, N), ...) of every surface."""
-        return tuple((s.m, s.n) for s in self.surfaces)
+        return self._shapes
 
     def surface(self, name: str) -> Surface:
         """The surface called ``name``."""
@@ -510,20 +546,22 @@ class Lattice:
             P = np.concatenate([s.vertices.reshape(-1, 3) for s in self.surfaces])
             V = np.concatenate([s.velocities.reshape(-1, 3) for s in self.surfaces])
         nb = self.n_panels
+        force = top["force"]
         R = np.empty_like(P)
         RV = np.empty_like(P)
-        colloc, cvel, normals, cent = (np.empty((nb, 3)) for _ in range(4))
+        targets = np.empty((nb + force.shape[0], 3))
+        colloc = targets[:nb]
+        cvel, normals, cent = (np.empty((nb, 3)) for _ in range(3))
         area = np.empty(nb)
         ia, ib = top["ia"], top["ib"]
         seg_a, seg_b, seg_vel = (np.empty((ia.shape[0], 3)) for _ in range(3))
         _geometry.ring_geometry(P, V, top["vert_off"], top["rows"], top["cols"],
                                 self.offsets[:-1], R, RV, colloc, cvel, normals, area, cent,
                                 ia, ib, seg_a, seg_b, seg_vel)
-        rings, ring_vel = [], []
-        for k, s in enumerate(self.surfaces):
-            o, shp = int(top["vert_off"][k]), s.vertices.shape
-            rings.append(R[o:o + shp[0] * shp[1]].reshape(shp))
-            ring_vel.append(RV[o:o + shp[0] * shp[1]].reshape(shp))
+        force_vel = np.empty((force.shape[0], 3))
+        _fastpath.force_points(seg_a, seg_b, seg_vel, force, targets[nb:], force_vel)
+        rings = [R[o:e].reshape(shp) for o, e, shp in top["grids"]]
+        ring_vel = [RV[o:e].reshape(shp) for o, e, shp in top["grids"]]
         return LatticeGeometry(
             offsets=self.offsets, rings=rings, ring_vel=ring_vel,
             colloc=colloc, normals=normals, colloc_vel=cvel, centroid=cent, area=area,
@@ -532,7 +570,9 @@ class Lattice:
             seg_surface=top["ss"], seg_row=top["sr"], seg_col=top["sc"],
             seg_spanwise=top["sp"], te_rings=top["te"],
             ring_verts=np.ascontiguousarray(R.T), grid_off=top["vert_off"],
-            grid_rows=top["rows"], grid_cols=top["cols"], seg_off=top["seg_off"])
+            grid_rows=top["rows"], grid_cols=top["cols"], seg_off=top["seg_off"],
+            force_seg=force, targets=targets, target_surface=top["target_surface"],
+            force_vel=force_vel, shapes=self.shapes)
 
     def locate_panel(self, index: int) -> str:
         """'surface 'name' panel (row i, column j)' for a global panel index."""

@@ -21,7 +21,11 @@ from functools import lru_cache
 
 import numpy as np
 
+from gustenv.aero import _fastpath
+
 __all__ = ["layout", "pack_near", "pack_extended"]
+
+_ZERO = np.zeros(1)              # the appended 0 of [Γ; Γ_wake,0; 0]
 
 
 @lru_cache(maxsize=32)
@@ -122,40 +126,28 @@ def layout(shapes: tuple, has_wake: tuple):
     return out
 
 
-def _inputs(geometry, wakes, gamma):
+def _pack(geometry, wakes, gamma, key):
+    """The ``key`` ("near" or "ext") packing of :func:`layout` for ``geometry``, the wakes and
+    the bound circulation ``gamma`` (nb,)."""
     has = tuple(w.rows > 0 for w in wakes)
-    shapes = tuple((int(r), int(c)) for r, c in zip(geometry.grid_rows, geometry.grid_cols))
-    lay = layout(shapes, has)
-    live = [w for w in wakes if w.rows > 0]
-    rv = geometry.ring_verts                          # (3, nvb)
-    if live:
-        w1 = np.concatenate([w.vertices[1] for w in live]).T
-        pts = np.concatenate([rv, w1], axis=1)
-        gw = np.concatenate([w.gamma[0] for w in live])
-    else:
-        pts = rv
-        gw = np.zeros(0)
-    gext = np.concatenate([gamma, gw, [0.0]])
-    return lay, pts, gext
-
-
-def _pack(lay, key, pts, gext):
-    v = np.ascontiguousarray(pts[:, lay[key + "_v"]])
-    sp, sm = lay[key + "_span"]
-    cp, cm = lay[key + "_chord"]
-    return (v, lay[key + "_off"], lay[key + "_rows"], lay[key + "_cols"],
-            gext[sp] - gext[sm], gext[cp] - gext[cm])
+    live = [w for w, h in zip(wakes, has) if h]
+    lay = layout(geometry.shapes, has)
+    w1 = np.concatenate([w.vertices[1] for w in live]) if live else np.zeros((0, 3))
+    gext = np.concatenate([gamma] + [w.gamma[0] for w in live] + [_ZERO])
+    idx = lay[key + "_v"]
+    verts = np.empty((3, idx.shape[0]))
+    g_span, g_chord = np.empty(idx.shape[0]), np.empty(idx.shape[0])
+    _fastpath.gather_grids(geometry.ring_verts, w1, gext, idx, *lay[key + "_span"],
+                           *lay[key + "_chord"], verts, g_span, g_chord)
+    return verts, lay[key + "_off"], lay[key + "_rows"], lay[key + "_cols"], g_span, g_chord
 
 
 def pack_near(geometry, wakes) -> tuple:
     """The first wake row of every wake, packed like :func:`gustenv.aero.wake.wake_grids`
     (``part="near"``), with row 0 on the current trailing-edge ring line of ``geometry``."""
-    nb = int(geometry.offsets[-1])
-    lay, pts, gext = _inputs(geometry, wakes, np.zeros(nb))
-    return _pack(lay, "near", pts, gext)
+    return _pack(geometry, wakes, np.zeros(int(geometry.offsets[-1])), "near")
 
 
 def pack_extended(geometry, wakes, gamma: np.ndarray) -> tuple:
     """Bound rings (circulation ``gamma`` (nb,)) and the first wake row as one set of grids."""
-    lay, pts, gext = _inputs(geometry, wakes, gamma)
-    return _pack(lay, "ext", pts, gext)
+    return _pack(geometry, wakes, gamma, "ext")

@@ -155,14 +155,13 @@ class UVLM:
                              f"{list(zip(self.lattice.names, self.lattice.shapes))}")
         return lattice
 
-    def _blocks(self, lattice, extra=()):
+    def _blocks(self, lattice):
+        """The solve targets (``geometry.targets``) as sample blocks that name a point in an
+        error message: the collocation points, then the force points."""
         g = lattice.geometry
-        force_seg = np.flatnonzero(~g.trailing)
-        blocks = [PointBlock(g.colloc, lambda i: f"the collocation point of "
-                                                 f"{lattice.locate_panel(i)}"),
-                  PointBlock(0.5 * (g.seg_a[force_seg] + g.seg_b[force_seg]),
-                             lambda i: self._seg_name(lattice, force_seg[i]))]
-        return blocks + list(extra), force_seg
+        return [PointBlock(g.colloc, lambda i: f"the collocation point of "
+                                               f"{lattice.locate_panel(i)}"),
+                PointBlock(g.force_points, lambda i: self._seg_name(lattice, g.force_seg[i]))]
 
     @staticmethod
     def _seg_name(lattice, s):
@@ -190,28 +189,26 @@ class UVLM:
 
     def _solve(self, lattice, t, strip, wake_segs, gamma_dot_fn):
         g = lattice.geometry
-        blocks, force_seg = self._blocks(lattice)
-        vb_c, vb_m = self.background.sample(blocks, t)
-        mids = blocks[1].points
         nc = g.colloc.shape[0]
+        mids = g.force_points
+        vb = self.background.sample_stacked(g.targets, self._blocks(lattice), t)
         if wake_segs is None:
             # unsteady: far wake (fixed within the step) at collocation and force points,
             # first wake row at the collocation points; after the solve the bound rings and
             # the first wake row together at the force points (one grid, shared vertices)
-            v_far = self._far_wake_velocity(np.concatenate([g.colloc, mids]),
-                                            self._target_surfaces(g, force_seg))
+            v_far = self._far_wake_velocity(g.targets, g.target_surface)
             near = pack_near(g, self.wakes)
             v_c = v_far[:nc] + velocity_from_grids(g.colloc, near, self.core, rc=self.rc)
         else:
             v_far = None
             v_c = velocity_from_segments(g.colloc, *wake_segs, self.core, rc=self.rc)
-        rhs = -np.einsum("ij,ij->i", vb_c - g.colloc_vel + v_c, g.normals)
+        rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel + v_c, g.normals)
         gamma, reused = self.system.circulation(lattice, rhs, strip)
         if not np.isfinite(gamma).all():
             i = int(np.argmax(~np.isfinite(gamma)))
             raise ValueError(f"non-finite circulation at {lattice.locate_panel(i)}")
         # velocity at force points: background - body + wake + bound (+ steady strip)
-        v_mid = vb_m - g.seg_vel[force_seg]
+        v_mid = vb[nc:] - g.force_vel
         if v_far is not None:
             v_mid += v_far[nc:]
             if reused is not None:
@@ -231,15 +228,9 @@ class UVLM:
             velocity_from_segments(mids, sa, sb, segment_gamma(rp, rm, gamma), self.core,
                                    out=v_mid, rc=self.rc)
         v_all = np.zeros((g.seg_a.shape[0], 3))
-        v_all[force_seg] = v_mid
+        v_all[g.force_seg] = v_mid
         gdot = gamma_dot_fn(gamma)
         return compute_loads(lattice, t, gamma, gdot, v_all, self.rho)
-
-    @staticmethod
-    def _target_surfaces(g, force_seg):
-        """Surface index of every far-wake target (collocation points, then force points)."""
-        col = np.repeat(np.arange(len(g.offsets) - 1), np.diff(g.offsets))
-        return np.concatenate([col, g.seg_surface[force_seg]])
 
     def _far_wake_velocity(self, targets, surf):
         c = self._far
