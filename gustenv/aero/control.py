@@ -23,14 +23,15 @@ a positive deflection always moves the trailing edge toward −up.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Mapping, NamedTuple, Sequence
 
 import numpy as np
 
 from gustenv.aero import _geometry
 from gustenv.aero.lattice import Lattice, Surface, cross
 
-__all__ = ["ControlSurface", "apply_controls", "deflect_grids", "MAX_DEFLECTION"]
+__all__ = ["ControlSurface", "apply_controls", "deflect_grids", "deflection_pair",
+           "MAX_DEFLECTION"]
 
 #: Largest deflection magnitude accepted [rad] (60°).
 MAX_DEFLECTION = np.pi / 3
@@ -114,11 +115,21 @@ def apply_controls(lattice: Lattice, controls: Sequence[ControlSurface],
                                  {k: v[1] for k, v in grids.items()})
 
 
-@dataclass(frozen=True)
-class _Grid:
+class _Grid(NamedTuple):
+    """Name and size of a raw vertex grid, for :meth:`ControlSurface.resolve`."""
+
     name: str
     m: int
     n: int
+
+
+def deflection_pair(value) -> tuple:
+    """(δ, δ̇) as floats from a deflection given as δ or (δ, δ̇)."""
+    try:
+        delta, rate = value
+    except TypeError:                    # a scalar (number or 0-d array)
+        return float(value), 0.0
+    return float(delta), float(rate)
 
 
 def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[ControlSurface],
@@ -137,10 +148,9 @@ def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[ControlSurface]
     unknown = set(deflections) - set(by_name)
     if unknown:
         raise ValueError(f"unknown control(s) {sorted(unknown)}; defined: {sorted(by_name)}")
-    moved = {}
+    moved = {}                           # surface -> column ranges of its moved strips
     for cname, value in deflections.items():
-        delta, rate = (value, 0.0) if np.isscalar(value) else tuple(value)
-        delta, rate = float(delta), float(rate)
+        delta, rate = deflection_pair(value)
         if not (np.isfinite(delta) and np.isfinite(rate)):
             raise ValueError(f"control {cname!r}: deflection {delta!r} rad and rate {rate!r} "
                              "rad/s must be finite")
@@ -170,11 +180,13 @@ def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[ControlSurface]
             if along < 0:
                 delta, rate = -delta, -rate
         r0 = 0 if ctl.all_moving else h + 1
-        mask = moved.setdefault(s.name, np.zeros((s.m + 1, s.n + 1), dtype=bool))
-        if mask[r0:, j0:j1 + 1].any():
+        # every strip reaches the trailing edge, so two on a surface overlap where their
+        # column ranges do
+        strips = moved.setdefault(s.name, [])
+        if any(j0 <= b and a <= j1 for a, b in strips):
             raise ValueError(f"control {cname!r} overlaps another deflected control on "
                              f"surface {s.name!r}")
-        mask[r0:, j0:j1 + 1] = True
+        strips.append((j0, j1))
         if (P.dtype == np.float64 and V.dtype == np.float64 and P.flags.c_contiguous
                 and V.flags.c_contiguous):
             _geometry.deflect(P, V, h, r0, j0, j1, delta, rate)

@@ -21,7 +21,7 @@ import numpy as np
 from numba import njit
 
 from gustenv.aero import Lattice
-from gustenv.aero.control import apply_controls, deflect_grids
+from gustenv.aero.control import apply_controls, deflect_grids, deflection_pair
 
 __all__ = ["place_lattice", "lattice_grids", "control_signs"]
 
@@ -148,10 +148,9 @@ def _uvlm_deflections(model, deflections):
     out = {}
     for name, flap in model.controls:
         if name in deflections:
-            value = deflections[name]
-            delta, rate = (value, 0.0) if np.isscalar(value) else value
+            delta, rate = deflection_pair(deflections[name])
             sgn = model.control_sign[flap.name]
-            out[flap.name] = (sgn * float(delta), sgn * float(rate))
+            out[flap.name] = (sgn * delta, sgn * rate)
     return out
 
 
