@@ -20,11 +20,12 @@ import numpy as np
 from gustenv.aero.background import Background, PointBlock
 from gustenv.aero.circulation import (BoundSystem, segment_gamma, velocity_from_segments,
                                       wake_strip_segments)
+from gustenv.aero.farfield import PRECISIONS, far_wake_velocity, pack_far_wake
 from gustenv.aero.forces import AeroResult, compute_loads
 from gustenv.aero import _kernels
 from gustenv.aero.lattice import Lattice
 from gustenv.aero.nearfield import pack_extended, pack_near
-from gustenv.aero.wake import Wake, coarse_wake, velocity_from_grids, wake_grids
+from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
 
 __all__ = ["UVLM"]
 
@@ -86,13 +87,17 @@ class UVLM:
         ``tests/aero/test_fast_paths.py``; on a recorded HALE FSI step with δx up to 8.6 mm the
         nodal loads stay within 1.5e-5 of the exact solves); the evaluation costs ~2× the
         plain one. False (default): constant reuse.
-    far_wake_coarsening : (distance, factor) or None
-        Approximate the far wake (rows ≥ 1) of a surface, where it acts on the targets of a
-        surface at least ``distance`` [m] away (bounding boxes; e.g. the wing's wake at the
-        tail), by its rings merged ``factor`` rows at a time (mean circulation;
-        :func:`~gustenv.aero.wake.coarse_wake`). None (default): exact. On the flexible
-        HALE, (3 m, 4): the wing wake's velocity at the tail within 2.6e-5 m/s (4e-4 of
-        it), the tail wakes' at the wing within 1e-6 m/s.
+    far_wake_opening : float
+        θ ≥ 0. The far wake (rows ≥ 1) acts on each block of 16 targets through a row
+        hierarchy: a run of ring rows whose streamwise length is at most θ times its
+        distance from the block (bounding boxes) is merged into one ring row of mean
+        circulation, in runs of 2, 4, ... 16 as the rows recede (a one-dimensional tree code;
+        error O(θ²) of the merged rows' contribution; :mod:`gustenv.aero.farfield`). 0
+        (default): every row — exact. On the flexible HALE in turbulence, θ = 0.25: the far
+        wake's velocity within 1.5e-4 m/s (1e-3 of its largest value) from 46 % of the rows.
+    far_wake_precision : {"double", "single"}
+        Arithmetic of the far-wake evaluation (sums are double either way). "single": float32
+        segments, ~1e-6 relative error, ~1.5x faster. Default "double".
     lu_refinement : int
         For a deformed lattice, at most this many steps of iterative refinement with the
         last LU before factoring afresh; the result equals the direct solve to round-off
@@ -104,7 +109,7 @@ class UVLM:
                  smooth_core: float = 0.0,
                  gamma_dot_order: int = 2, aic_reuse_tol: float | None = 0.0,
                  wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
-                 far_wake_coarsening: tuple | None = None,
+                 far_wake_opening: float = 0.0, far_wake_precision: str = "double",
                  lu_refinement: int = 6):
         if not isinstance(lattice, Lattice):
             raise ValueError(f"lattice must be a gustenv.aero.Lattice; got {type(lattice)!r}")
@@ -129,15 +134,15 @@ class UVLM:
             raise ValueError(f"wake_reuse_tol must be >= 0 [m] or None; got {wake_reuse_tol!r}")
         self.wake_reuse_tol = wake_reuse_tol
         self.far_wake_gradient = bool(far_wake_gradient)
-        if far_wake_coarsening is None:
-            self.far_coarse = None
-        else:
-            dist, factor = far_wake_coarsening
-            if not (np.isfinite(dist) and dist > 0 and int(factor) == factor and factor >= 2):
-                raise ValueError(f"far_wake_coarsening must be (distance > 0 [m], integer "
-                                 f"factor >= 2); got {far_wake_coarsening!r}")
-            self.far_coarse = (float(dist), int(factor))
-        self._far_packs: dict = {}
+        if not (np.isfinite(far_wake_opening) and far_wake_opening >= 0.0):
+            raise ValueError(f"far_wake_opening must be finite and >= 0; got "
+                             f"{far_wake_opening!r}")
+        if far_wake_precision not in PRECISIONS:
+            raise ValueError(f"far_wake_precision must be one of {sorted(PRECISIONS)}; got "
+                             f"{far_wake_precision!r}")
+        self.far_opening = float(far_wake_opening)
+        self.far_precision = far_wake_precision
+        self._far_pack = None        # (step id, FarWake) of the current step's far wake
         self.far_wake_full = 0       # far-wake evaluations at all targets / at moved ones
         self.far_wake_partial = 0
         self._step_id = 0
@@ -268,48 +273,15 @@ class UVLM:
 
     def _far_velocity_at(self, targets, surf):
         """Far-wake (rows >= 1) velocity at ``targets`` (nt, 3) lying on surfaces ``surf``
-        (nt,): exact, except that with ``far_wake_coarsening = (distance, factor)`` a wake
-        whose far part is at least ``distance`` from a surface's targets (bounding boxes)
-        acts on them through its rows merged ``factor`` at a time (:func:`coarse_wake`)."""
-        out = np.zeros((targets.shape[0], 3))
-        if self.far_coarse is None:
+        (nt,): exact by default; rows merged by distance with ``far_wake_opening`` > 0 and in
+        float32 with ``far_wake_precision="single"`` (:mod:`gustenv.aero.farfield`)."""
+        if self.far_opening == 0.0 and self.far_precision == "double":
             return velocity_from_grids(targets, wake_grids(self.wakes, "far"), self.core,
-                                       out=out, rc=self.rc)
-        dist, factor = self.far_coarse
-        if self._far_packs.get("step") != self._step_id:      # the far wake moved: repack
-            nw = len(self.wakes)
-            lo_w, hi_w = np.full((nw, 3), np.inf), np.full((nw, 3), -np.inf)
-            for i, w in enumerate(self.wakes):
-                if w.rows:
-                    v = w.vertices[1:].reshape(-1, 3)
-                    lo_w[i], hi_w[i] = v.min(axis=0), v.max(axis=0)
-            self._far_packs = {"step": self._step_id, "boxes": (lo_w, hi_w)}
-        cache = self._far_packs
-        lo_w, hi_w = cache["boxes"]
-        # surfaces grouped by which wakes are far from their targets
-        groups: dict = {}
-        order = np.argsort(surf, kind="stable")
-        bounds = np.searchsorted(surf[order], np.arange(len(self.wakes) + 1))
-        for k in range(len(self.wakes)):
-            idx = order[bounds[k]:bounds[k + 1]]
-            if idx.size == 0:
-                continue
-            pts = targets[idx]
-            gap = np.maximum(0.0, np.maximum(lo_w - pts.max(axis=0), pts.min(axis=0) - hi_w))
-            far = tuple(bool(f) for f in np.einsum("ij,ij->i", gap, gap) >= dist * dist)
-            groups.setdefault(far, []).append(idx)
-        for far, parts in groups.items():
-            if far not in cache:
-                exact = [w for w, f in zip(self.wakes, far) if not f]
-                coarse = [coarse_wake(w, factor) for w, f in zip(self.wakes, far) if f]
-                cache[far] = [wake_grids(ws, "far") for ws in (exact, coarse) if ws]
-            idx = np.concatenate(parts) if len(parts) > 1 else parts[0]
-            pts = np.ascontiguousarray(targets[idx])
-            v = np.zeros((idx.size, 3))
-            for packed in cache[far]:
-                velocity_from_grids(pts, packed, self.core, out=v, rc=self.rc)
-            out[idx] = v
-        return out
+                                       rc=self.rc)
+        if self._far_pack is None or self._far_pack[0] != self._step_id:
+            self._far_pack = (self._step_id, pack_far_wake(self.wakes))   # moved: repack
+        return far_wake_velocity(targets, surf, self._far_pack[1], core=self.core, rc=self.rc,
+                                 opening=self.far_opening, precision=self.far_precision)
 
     # ------------------------------------------------------------------ steady
     def steady(self, lattice: Lattice | None = None, t: float = 0.0,

@@ -20,7 +20,7 @@ import numpy as np
 from gustenv.aero import _kernels
 from gustenv.aero.lattice import grid_segments
 
-__all__ = ["Wake", "wake_segments", "wake_grids", "coarse_wake", "velocity_from_grids"]
+__all__ = ["Wake", "wake_segments", "wake_grids", "velocity_from_grids"]
 
 
 class Wake:
@@ -175,25 +175,6 @@ def wake_grids(wakes, part: str = "all") -> tuple:
     verts = (np.ascontiguousarray(np.concatenate(vs).T) if vs else np.zeros((3, 0)))
     flt = [np.concatenate(x) if x else np.zeros(0) for x in (gs, gc)]
     return verts, ints[0], ints[1], ints[2], flt[0], flt[1]
-
-
-def coarse_wake(w: "Wake", factor: int) -> "Wake":
-    """A copy of wake ``w`` with its rings from row 1 on merged ``factor`` rows at a time
-    (vertex rows 1, 1 + factor, ..., the last; circulation the mean of the merged rows), for
-    the far field of a distant wake. Row 0 is kept, so the ``"far"`` packing of the copy
-    has the same first spanwise segment (Γ_1 − Γ_0 becomes mean − Γ_0) and ends."""
-    k = w.rows
-    out = Wake(w.name, w.n, None)
-    if k <= 1:
-        out.vertices, out.gamma = w.vertices.copy(), w.gamma.copy()
-        return out
-    rows = [0] + list(range(1, k + 1, factor))
-    if rows[-1] != k:
-        rows.append(k)
-    out.vertices = w.vertices[rows]
-    starts = np.array(rows[:-1])
-    out.gamma = np.add.reduceat(w.gamma, starts, axis=0) / np.diff(rows)[:, None]
-    return out
 
 
 def velocity_from_grids(targets: np.ndarray, packed: tuple, core: float,

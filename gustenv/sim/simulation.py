@@ -34,16 +34,17 @@ __all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_EXACT"]
 #: UVLM options of the coupled step (override with ``uvlm_options``): within a step's FSI
 #: iterations the far wake's induced velocity is reused at points that moved < 5 mm, and the
 #: step's first AIC factorisation and bound velocity matrix at lattices within 5 mm of a
-#: rigid motion of it; a wake at least 3 m from a surface (the wing's at the tail, the
-#: tail's at the wing) acts on it through rows merged 4 at a time. Measured on the flexible
-#: HALE in regular von Kármán turbulence against the exact UVLM: root moments within
-#: 0.07 N m over 40 open-loop steps (ranges 374 N m in-plane, 119 N m out-of-plane) and
-#: within 0.16 N m over 100 steps of random elevator/aileron commands (ranges 508 / 164 N m);
-#: 80 -> 19 ms per step.
-UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 5e-3, "far_wake_coarsening": (3.0, 4)}
+#: rigid motion of it; the far wake is evaluated in float32 with distant rows merged at an
+#: opening θ = 0.25 (:mod:`gustenv.aero.farfield`). Measured on the flexible HALE in regular
+#: von Kármán turbulence against the exact UVLM over 40 open-loop steps: root moments
+#: within 0.05 N m (ranges 374 N m in-plane, 119 N m out-of-plane; θ = 0.5 would give
+#: 0.14 N m); 40 -> 16 ms per step.
+UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 5e-3, "far_wake_opening": 0.25,
+                 "far_wake_precision": "single"}
 
 #: ``uvlm_options`` for exact UVLM solves in the coupled step.
-UVLM_EXACT = {"wake_reuse_tol": 0.0, "aic_reuse_tol": 0.0, "far_wake_coarsening": None}
+UVLM_EXACT = {"wake_reuse_tol": 0.0, "aic_reuse_tol": 0.0, "far_wake_opening": 0.0,
+              "far_wake_precision": "double"}
 
 #: FSI iteration after which a step still not converged drops the quasi-Newton model's
 #: secant columns from earlier steps (typical steps converge in 4-7 iterations; under abrupt

@@ -346,37 +346,3 @@ def test_lattice_from_stacked_equals_surface_by_surface():
     flat[1] = flat[0]                         # collapses panel (0, 0) of "a"
     with pytest.raises(ValueError, match=r"surface 'a': panel \(row 0, column 0\) is degenerate"):
         Lattice.from_stacked(layout, flat)
-
-
-def _wing_and_tail(x_tail, **kw):
-    from aero_helpers import rectangular_wing, uniform_flow
-
-    lat = Lattice([rectangular_wing(8.0, 1.0, 4, 8),
-                   rectangular_wing(3.0, 0.5, 2, 4, name="tail", x0=x_tail, z0=0.5)])
-    s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.1]), wake_rows=16, **kw)
-    s.initialise(mode="impulsive")
-    for _ in range(20):
-        res = s.step()
-    return res
-
-
-def test_far_wake_coarsening_is_accurate_far_and_exact_near():
-    """far_wake_coarsening = (1.5 m, 4): with the tail 9 m behind the wing (the wing's 4 m
-    wake ends 4.5 m ahead of it) the distant pairs use merged wake rows and the tail's loads
-    stay within 1e-4 of the exact solve (the wing's within 1e-6: the tail wake is far
-    downstream of it); with the tail 2 m behind (inside the wing's wake; its own wake 2.5 m
-    from the wing) and a 5 m distance nothing is separated: the exact result bit for bit."""
-    for x_tail, dist, tol in ((10.0, 1.5, 1e-4), (3.0, 5.0, 0.0)):
-        exact = _wing_and_tail(x_tail)
-        coarse = _wing_and_tail(x_tail, far_wake_coarsening=(dist, 4))
-        for name, t in (("tail", tol), ("wing", min(tol, 1e-6))):
-            fe, _ = exact.station_loads(name)
-            fc, _ = coarse.station_loads(name)
-            if t == 0.0:
-                assert np.array_equal(fe, fc)
-            else:
-                assert np.abs(fc - fe).max() <= t * np.abs(fe).max()
-                if name == "tail":
-                    assert np.abs(fc - fe).max() > 0.0       # it did coarsen
-    with pytest.raises(ValueError, match="far_wake_coarsening"):
-        _wing_and_tail(10.0, far_wake_coarsening=(1.0, 1))

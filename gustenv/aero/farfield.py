@@ -1,0 +1,401 @@
+"""The far wake's induced velocity: a row hierarchy by distance, in double or single precision.
+
+The far wake (every wake's vertex rows ≥ 1, fixed in G during a time step) acts on the
+collocation and force points of the lattice once per step, N_target × N_wake-segment pairs:
+the costliest part of a UVLM step. Two economies, both optional:
+
+*Rows merged by distance* (``opening`` θ > 0). A run of f consecutive wake ring rows acts on a
+block of 16 targets through one ring row — its first and last vertex rows, the rows' mean
+circulation (which keeps the run's vortex-dipole moment) — when the run's streamwise length L
+and its distance d from the targets (bounding boxes) satisfy ``L ≤ θ d``. The error of a
+merged run is of order (L/d)² of its own contribution (the quadrupole term of a far-field
+expansion), so θ bounds it like the opening angle of a Barnes–Hut tree code. The run length
+f is chosen per target block and per wake, doubling up to :data:`MAX_MERGE` as the rows
+recede: near rows stay exact, distant ones are merged 2, 4, 8 at a time. θ = 0 evaluates
+every row (the exact far wake).
+
+Why not reuse the wake's influence from the previous step? Between steps every old row keeps
+its circulation and only convects, but relative to the aircraft it moves by one row (U Δt,
+0.25 m on the HALE) and the targets deform with the beam, so the per-row influence changes by
+O(U Δt / d) each step; a row hierarchy gets the same saving without a drift to control.
+
+*Single precision* (``precision="single"``). The relative vectors are formed in double (the
+aircraft flies kilometres from the origin of G), then every segment is evaluated in float32
+(8 lanes per AVX2 register, reciprocal estimates) and summed per ring row into float64:
+~1e-6 relative error, far below the discretisation.
+
+With θ = 0 and double precision the result equals
+:func:`gustenv.aero.wake.velocity_from_grids` of the ``"far"`` packing to round-off.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+__all__ = ["FarWake", "pack_far_wake", "far_wake_velocity", "MAX_MERGE", "PRECISIONS"]
+
+#: Most ring rows merged into one.
+MAX_MERGE = 16
+
+#: Precision names -> the dtype of the segment evaluation.
+PRECISIONS = {"double": np.float64, "single": np.float32}
+
+_BLOCK = 16
+_OPTS = dict(cache=True, fastmath=True, error_model="numpy")
+
+
+class FarWake(NamedTuple):
+    """All wakes packed for :func:`far_wake_velocity` (vertex rows 0..K of each wake, G)."""
+
+    verts: np.ndarray      #: (3, nv) vertices [m], wake by wake, row-major (K+1) × (N+1)
+    off: np.ndarray        #: (nw,) first vertex of each wake
+    rows: np.ndarray       #: (nw,) ring rows K
+    cols: np.ndarray       #: (nw,) ring columns N
+    gamma: np.ndarray      #: (sum K N,) ring circulations [m²/s], wake by wake, row-major
+    goff: np.ndarray       #: (nw,) first ring of each wake
+    row_lo: np.ndarray     #: (n_vertex_rows, 3) bounding box of every vertex row [m]
+    row_hi: np.ndarray
+    row_len: np.ndarray    #: (n_vertex_rows,) longest edge to the next vertex row [m]
+    row_off: np.ndarray    #: (nw,) first vertex row of each wake
+
+
+def pack_far_wake(wakes) -> FarWake:
+    """Pack the wakes (sequence of :class:`~gustenv.aero.wake.Wake`); those with no rows are
+    left out."""
+    live = [w for w in wakes if w.rows > 0]
+    ints = lambda x: np.array(x, dtype=np.int64)  # noqa: E731
+    if not live:
+        z = np.zeros((0, 3))
+        e = np.zeros(0, np.int64)
+        return FarWake(np.zeros((3, 0)), e, e, e, np.zeros(0), e, z, z, np.zeros(0), e)
+    verts = np.ascontiguousarray(np.concatenate([w.vertices.reshape(-1, 3) for w in live]).T)
+    sizes = [w.vertices.shape[0] * w.vertices.shape[1] for w in live]
+    rows = ints([w.rows for w in live])
+    cols = ints([w.n for w in live])
+    off = ints(np.concatenate([[0], np.cumsum(sizes)[:-1]]))
+    gamma = np.ascontiguousarray(np.concatenate([w.gamma.reshape(-1) for w in live]))
+    goff = ints(np.concatenate([[0], np.cumsum(rows * cols)[:-1]]))
+    row_off = ints(np.concatenate([[0], np.cumsum(rows + 1)[:-1]]))
+    n_vrows = int((rows + 1).sum())
+    lo, hi, ln = np.empty((n_vrows, 3)), np.empty((n_vrows, 3)), np.zeros(n_vrows)
+    _row_boxes(verts, off, rows, cols, row_off, lo, hi, ln)
+    return FarWake(verts, off, rows, cols, gamma, goff, lo, hi, ln, row_off)
+
+
+@njit(inline="always", **_OPTS)
+def _dist2(verts, a, b):
+    """Squared distance [m²] between vertices a and b."""
+    d2 = 0.0
+    for c in range(3):
+        e = verts[c, b] - verts[c, a]
+        d2 += e * e
+    return d2
+
+
+@njit(**_OPTS)
+def _row_boxes(verts, off, rows, cols, row_off, lo, hi, ln):
+    """Bounding box of every vertex row, and its longest edge to the next row (0 for the
+    last row)."""
+    for w in range(rows.shape[0]):
+        st = cols[w] + 1
+        for r in range(rows[w] + 1):
+            q = row_off[w] + r
+            for c in range(3):
+                lo[q, c] = np.inf
+                hi[q, c] = -np.inf
+            for j in range(st):
+                v = off[w] + r * st + j
+                for c in range(3):
+                    x = verts[c, v]
+                    lo[q, c] = min(lo[q, c], x)
+                    hi[q, c] = max(hi[q, c], x)
+                if r < rows[w]:
+                    ln[q] = max(ln[q], np.sqrt(_dist2(verts, v, v + st)))
+
+
+@njit(inline="always", **_OPTS)
+def _gap(tlo, thi, lo, hi, q0, q1):
+    """Distance [m] between the box (tlo, thi) and the box of vertex rows q0..q1."""
+    d2 = 0.0
+    for c in range(3):
+        a = np.inf
+        b = -np.inf
+        for q in range(q0, q1 + 1):
+            a = min(a, lo[q, c])
+            b = max(b, hi[q, c])
+        g = max(0.0, max(a - thi[c], tlo[c] - b))
+        d2 += g * g
+    return np.sqrt(d2)
+
+
+@njit(**_OPTS)
+def _partition(k, q0, tlo, thi, lo, hi, ln, theta, fmax, rr):
+    """Vertex rows rr[0..m] (rr[0] = 1, rr[m] = k) splitting the far ring rows 1..k-1 of a
+    wake into runs that each satisfy length <= theta * distance (single rows always do);
+    returns m."""
+    rr[0] = 1
+    m = 0
+    i = 1
+    f = 1
+    while i < k:
+        while f > 1:
+            if i + f <= k:
+                length = 0.0
+                for r in range(i, i + f):
+                    length += ln[q0 + r]
+                if length <= theta * _gap(tlo, thi, lo, hi, q0 + i, q0 + i + f):
+                    break
+            f //= 2
+        while 2 * f <= fmax and i + 2 * f <= k:
+            length = 0.0
+            for r in range(i, i + 2 * f):
+                length += ln[q0 + r]
+            if length > theta * _gap(tlo, thi, lo, hi, q0 + i, q0 + i + 2 * f):
+                break
+            f *= 2
+        i += f
+        m += 1
+        rr[m] = i
+    return m
+
+
+@njit(inline="always", **_OPTS)
+def _segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
+    """Accumulate the segments a -> a + step, a in [a0, a1) (circulation ga[a], cut-off
+    la[a] = core² l², smooth core lr[a] = rc⁴ l⁴), at one block of targets; all arithmetic in
+    R's dtype."""
+    for a in range(a0, a1):
+        g = ga[a]
+        if g == zero:
+            continue
+        b = a + step
+        cut = la[a]
+        if rc4 > 0.0:
+            sm = lr[a]
+            for j in range(_BLOCK):
+                cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
+                cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
+                cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
+                c2 = cx * cx + cy * cy + cz * cz
+                n1 = R[a, 3, j]
+                n2 = R[b, 3, j]
+                nn = n1 * n2
+                den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
+                            + R[a, 2, j] * R[b, 2, j])
+                ok = (c2 > cut) & (n1 > core) & (n2 > core)
+                k = g * i4p * (n1 + n2) / den * c2 / np.sqrt(c2 * c2 + sm) if ok else zero
+                ux[j] += k * cx
+                uy[j] += k * cy
+                uz[j] += k * cz
+        else:
+            for j in range(_BLOCK):
+                cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
+                cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
+                cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
+                c2 = cx * cx + cy * cy + cz * cz
+                n1 = R[a, 3, j]
+                n2 = R[b, 3, j]
+                nn = n1 * n2
+                den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
+                            + R[a, 2, j] * R[b, 2, j])
+                ok = (c2 > cut) & (n1 > core) & (n2 > core)
+                k = g * i4p * (n1 + n2) / den if ok else zero
+                ux[j] += k * cx
+                uy[j] += k * cy
+                uz[j] += k * cz
+
+
+@njit(**_OPTS)
+def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, verts, core2, rc4, mean, gsp, gch,
+                 lsp, lch, rsp, rch):
+    """Strengths and cut-offs of wake w's coarse grid (vertex rows rr[0..m], local vertex
+    a = q (N+1) + j) into row w of the scratch arrays, from coarse row q0 on (the rows
+    before it are those of the previous call): spanwise a -> a + 1 carries the difference
+    of the mean circulations of the runs behind and ahead of vertex row rr[q] (ring row 0
+    ahead of the first, nothing behind the last), chordwise a -> a + N + 1 the difference
+    of run q's mean circulation across column j. ``mean`` (K + 2, N + 2) is kept for wake w
+    between calls."""
+    n = cols[w]
+    st = n + 1
+    for q in range(q0, m + 2):      # mean row 0: ring row 0 (near wake); row m + 1: zero
+        mean[q, 0] = 0.0
+        mean[q, n + 1] = 0.0
+        for j in range(n):
+            s = 0.0
+            if q == 0:
+                s = gamma[goff[w] + j]
+            elif q <= m:
+                for r in range(rr[q - 1], rr[q]):
+                    s += gamma[goff[w] + r * n + j]
+                s /= rr[q] - rr[q - 1]
+            mean[q, j + 1] = s
+    for q in range(q0, m + 1):
+        for j in range(st):
+            v = off[w] + rr[q] * st + j
+            a = q * st + j
+            gsp[w, a] = 0.0
+            gch[w, a] = 0.0
+            if j < n:
+                gsp[w, a] = mean[q + 1, j + 1] - mean[q, j + 1]
+                l2 = _dist2(verts, v, v + 1)
+                lsp[w, a] = core2 * l2
+                rsp[w, a] = rc4 * l2 * l2
+            if q < m:
+                gch[w, a] = mean[q + 1, j] - mean[q + 1, j + 1]
+                l2 = _dist2(verts, v, off[w] + rr[q + 1] * st + j)
+                lch[w, a] = core2 * l2
+                rch[w, a] = rc4 * l2 * l2
+
+
+@njit(**_OPTS)
+def _far_wake_kernel(targets, order, group_off, origin, verts, vloc, off, rows, cols, gamma,
+                     goff, row_lo, row_hi, row_len, row_off, theta, fmax, core, rc4, R, gsp,
+                     gch, lsp, lch, rsp, rch, tp, ux, uy, uz, consts, out):
+    """Add the far wake's velocity at ``targets[order]`` to ``out``, in blocks of 16 targets
+    within each group ``order[group_off[g]:group_off[g + 1]]``.
+
+    The evaluation dtype is that of the scratch arrays: ``vloc`` (3, nv), the vertices
+    relative to ``origin``; R (nloc, 4, 16); the coarse grids' strengths, cut-offs
+    (core² l²) and smooth cores (rc⁴ l⁴) ``gsp, gch, lsp, lch, rsp, rch`` (nw, nloc); tp
+    (3, 16); ux/uy/uz (16,); ``consts`` = (1/4π, core, 0). Returns the number of coarse
+    ring rows evaluated over all blocks and wakes."""
+    i4p = consts[0]
+    core_t = consts[1]
+    zero = consts[2]
+    core2 = core * core
+    nw = rows.shape[0]
+    sx = np.empty(_BLOCK)
+    sy = np.empty(_BLOCK)
+    sz = np.empty(_BLOCK)
+    tlo = np.empty(3)
+    thi = np.empty(3)
+    kmax = 1
+    nmax = 1
+    for w in range(nw):
+        kmax = max(kmax, rows[w])
+        nmax = max(nmax, cols[w])
+    rr = np.empty(kmax + 1, dtype=np.int64)
+    last = np.full((nw, kmax + 1), -1, dtype=np.int64)     # partition of the coarse grids
+    last_m = np.full(nw, -1, dtype=np.int64)
+    mean = np.empty((nw, kmax + 2, nmax + 2))
+    evaluated = 0
+    for grp in range(group_off.shape[0] - 1):
+        for t0 in range(group_off[grp], group_off[grp + 1], _BLOCK):
+            nb = min(_BLOCK, group_off[grp + 1] - t0)
+            for c in range(3):
+                tlo[c] = np.inf
+                thi[c] = -np.inf
+            for j in range(_BLOCK):
+                t = order[t0 + j] if j < nb else order[t0]
+                for c in range(3):
+                    tp[c, j] = targets[t, c] - origin[c]
+                    tlo[c] = min(tlo[c], targets[t, c])
+                    thi[c] = max(thi[c], targets[t, c])
+            sx[:] = 0.0
+            sy[:] = 0.0
+            sz[:] = 0.0
+            for w in range(nw):
+                st = cols[w] + 1
+                m = _partition(rows[w], row_off[w], tlo, thi, row_lo, row_hi, row_len, theta,
+                               fmax, rr)
+                evaluated += m
+                # first coarse row that differs from the last block's grid of this wake
+                q_new = m + 1 if m == last_m[w] else 0
+                for q in range(min(m, last_m[w]) + 1):
+                    if rr[q] != last[w, q]:
+                        q_new = q
+                        break
+                if q_new <= m:                      # rebuild from the run ending there
+                    _coarse_grid(w, m, rr, max(q_new - 1, 0), off, cols, gamma, goff, verts,
+                                 core2, rc4, mean[w], gsp, gch, lsp, lch, rsp, rch)
+                    last_m[w] = m
+                    last[w, :m + 1] = rr[:m + 1]
+                for q in range(m + 1):
+                    for j in range(st):
+                        v = off[w] + rr[q] * st + j
+                        a = q * st + j
+                        vx = vloc[0, v]
+                        vy = vloc[1, v]
+                        vz = vloc[2, v]
+                        for jj in range(_BLOCK):
+                            x = tp[0, jj] - vx
+                            y = tp[1, jj] - vy
+                            z = tp[2, jj] - vz
+                            R[a, 0, jj] = x
+                            R[a, 1, jj] = y
+                            R[a, 2, jj] = z
+                            R[a, 3, jj] = np.sqrt(x * x + y * y + z * z)
+                ux[:] = zero
+                uy[:] = zero
+                uz[:] = zero
+                _segments(R, 0, (m + 1) * st - 1, 1, gsp[w], lsp[w], rsp[w], rc4,
+                          zero, i4p, core_t, ux, uy, uz)
+                _segments(R, 0, m * st, st, gch[w], lch[w], rch[w], rc4, zero, i4p,
+                          core_t, ux, uy, uz)
+                for j in range(_BLOCK):
+                    sx[j] += ux[j]
+                    sy[j] += uy[j]
+                    sz[j] += uz[j]
+            for j in range(nb):
+                t = order[t0 + j]
+                out[t, 0] += sx[j]
+                out[t, 1] += sy[j]
+                out[t, 2] += sz[j]
+    return evaluated
+
+
+def far_wake_velocity(targets: np.ndarray, groups: np.ndarray, pack: FarWake, *, core: float,
+                      rc: float = 0.0, opening: float = 0.0, precision: str = "double",
+                      out: np.ndarray | None = None) -> np.ndarray:
+    """Velocity [m/s] (nt, 3), G, induced at ``targets`` (nt, 3) [m] by the far wake.
+
+    Parameters
+    ----------
+    targets : (nt, 3) float64
+    groups : (nt,) int
+        A label per target (e.g. its surface); blocks of 16 targets are formed within a
+        label, so a block's bounding box — and with it the rows merged for it — stays local.
+    pack : FarWake
+        From :func:`pack_far_wake`.
+    core, rc : float
+        Hard cut-off and smooth (Vatistas) core radius [m], as the other kernels.
+    opening : float
+        θ ≥ 0: a run of ring rows is merged for a target block when its length ≤ θ × its
+        distance (0: exact rows).
+    precision : {"double", "single"}
+        Arithmetic of the segment evaluation (sums are double either way).
+    out : (nt, 3) float64, optional
+        Added to (default: a new zero array).
+    """
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {sorted(PRECISIONS)}; got {precision!r}")
+    if not (np.isfinite(opening) and opening >= 0.0):
+        raise ValueError(f"opening must be finite and >= 0; got {opening!r}")
+    targets = np.ascontiguousarray(targets, dtype=np.float64)
+    nt = targets.shape[0]
+    if out is None:
+        out = np.zeros((nt, 3))
+    if nt == 0 or pack.rows.size == 0:
+        return out
+    groups = np.asarray(groups)
+    order = np.argsort(groups, kind="stable")
+    labels = groups[order]
+    group_off = np.flatnonzero(np.r_[True, labels[1:] != labels[:-1], True]).astype(np.int64)
+    dt = PRECISIONS[precision]
+    nw = pack.rows.size
+    nloc = int(((pack.rows + 1) * (pack.cols + 1)).max())
+    origin = targets.mean(axis=0)
+    vloc = np.ascontiguousarray(pack.verts - origin[:, None], dtype=dt)
+    R = np.empty((nloc, 4, _BLOCK), dtype=dt)
+    grids = [np.zeros((nw, nloc), dtype=dt) for _ in range(6)]
+    tp = np.empty((3, _BLOCK), dtype=dt)
+    acc = [np.empty(_BLOCK, dtype=dt) for _ in range(3)]
+    consts = np.array([1.0 / (4.0 * np.pi), core, 0.0], dtype=dt)
+    _far_wake_kernel(targets, order.astype(np.int64), group_off, origin, pack.verts, vloc,
+                     pack.off, pack.rows, pack.cols, pack.gamma, pack.goff, pack.row_lo,
+                     pack.row_hi, pack.row_len, pack.row_off, float(opening), MAX_MERGE,
+                     float(core), float(rc) ** 4, R, *grids, tp, *acc, consts, out)
+    return out
