@@ -233,8 +233,9 @@ class BoundSystem:
         -------
         gamma : (nb,) float64
         reused : None or (bvel, rot)
-            On a reuse, the bound velocity matrix (:meth:`factor`'s ``bvel`` layout) and the
-            rotation taking its velocities to the current frame.
+            The bound velocity matrix of this geometry's factorisation (:meth:`factor`'s
+            ``bvel`` layout), when there is one — on a reuse, or after a factorisation with
+            ``reuse_tol`` > 0 — and the rotation taking its velocities to the current frame.
         """
         if strip is None:
             rot = self._rigid_match(lattice.geometry.ring_verts.T)
@@ -260,7 +261,10 @@ class BoundSystem:
                 if not step < 0.1 * prev:             # not converging fast: refactor
                     break
                 prev = step
-        return self.solve(self._factor(aic, lattice, strip), rhs), None
+        gamma = self.solve(self._factor(aic, lattice, strip), rhs)
+        if strip is None and self._bvel is not None:    # built with the factorisation
+            return gamma, (self._bvel, np.eye(3))
+        return gamma, None
 
     def _raise_crossing(self, lattice: Lattice, t: int):
         g = lattice.geometry
