@@ -23,6 +23,10 @@ Columns (median of ``--repeat`` calls, BLAS pinned to one thread), all in ms:
 - FSI iter grad+AIC: in addition ``aic_reuse_tol = 2e-3``: the LU and bound velocity
   matrix of the step's first solve are reused for lattices within 2 mm of a rigid motion.
 - re-solve: an unchanged lattice solved again (all influence reused). Exact.
+- step defaults / FSI iter defaults: the coupled simulation's options
+  (``gustenv.sim.simulation.UVLM_DEFAULTS``: far wake in float32 with rows merged at opening
+  θ = 0.25, reused within 5 mm in a step; AIC reuse within 5 mm): ``step`` and a further
+  ``solve`` of a deformed lattice.
 
 A second table times the per-sub-iteration bookkeeping of the HALE lattice: building the
 Lattice from vertex grids (5 Surface objects, validated) with three control deflections
@@ -41,6 +45,7 @@ single_core()
 import numpy as np  # noqa: E402  (after pinning the BLAS threads)
 
 from gustenv.aero import UVLM, Lattice, Surface  # noqa: E402
+from gustenv.sim.simulation import UVLM_DEFAULTS  # noqa: E402
 
 
 def _surface(name, root, tip, chord, m, n):
@@ -115,11 +120,12 @@ def bench(scale, wake_rows, repeat):
     for key, kw in (("fsi_1mm", dict(wake_reuse_tol=1e-3)),
                     ("grad", dict(wake_reuse_tol=0.05, far_wake_gradient=True)),
                     ("grad_aic", dict(wake_reuse_tol=0.05, far_wake_gradient=True,
-                                      aic_reuse_tol=2e-3))):
+                                      aic_reuse_tol=2e-3)),
+                    ("fsi_def", UVLM_DEFAULTS)):
         s = _solver(lat, wake_rows, **kw)
         it = iter(bent)
-        if key == "grad":
-            row["step_grad"] = _median_ms(lambda: s.step(next(it)), repeat)
+        if key in ("grad", "fsi_def"):
+            row["step_" + key] = _median_ms(lambda: s.step(next(it)), repeat)
         s.step(next(it))
         row[key] = _median_ms(lambda: s.solve(next(it)), repeat)
     return row
@@ -160,7 +166,8 @@ def main():
     cols = [("step rigid", "rigid"), ("step flex", "flex"), ("FSI iter", "fsi"),
             ("FSI iter 1 mm", "fsi_1mm"), ("step grad", "step_grad"),
             ("FSI iter grad", "grad"), ("FSI iter grad+AIC", "grad_aic"),
-            ("re-solve", "same")]
+            ("re-solve", "same"), ("step defaults", "step_fsi_def"),
+            ("FSI iter defaults", "fsi_def")]
     print(f"{'bound':>6} {'wake':>6} " + " ".join(f"{c:>{max(len(c), 6)}}" for c, _ in cols)
           + "   [ms]")
     for scale, rows in ((1, 20), (1, 40), (2, 20), (2, 40), (4, 20)):

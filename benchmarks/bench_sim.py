@@ -62,6 +62,23 @@ def main():
     t_first = time.perf_counter() - t0
 
     timer = Timer()
+    solves = {"first": [], "later": []}            # UVLM solve wall times by place in a step
+    uvlm_solve, uvlm_advance = sim.uvlm.solve, sim.uvlm.advance
+    state = {"first": True}
+
+    def advance(*a, **k):
+        state["first"] = True
+        return uvlm_advance(*a, **k)
+
+    def solve(*a, **k):
+        t0 = time.perf_counter()
+        try:
+            return uvlm_solve(*a, **k)
+        finally:
+            solves["first" if state["first"] else "later"].append(time.perf_counter() - t0)
+            state["first"] = False
+
+    sim.uvlm.solve, sim.uvlm.advance = solve, advance
     sim.integrator.step = timer.wrap("structure (Newmark steps)", sim.integrator.step)
     sim.integrator.iterate = timer.wrap("structure (Newton corrections)", sim.integrator.iterate)
     sim.uvlm.solve = timer.wrap("aerodynamics (UVLM solves)", sim.uvlm.solve)
@@ -84,6 +101,15 @@ def main():
         ["projected 120 s flight (4,800 steps)", f"{4800 * med / 60:.1f} min", "SHARPy ~1 h"],
         ["trim (static aeroelastic, 3 unknowns)", f"{t_trim:.1f} s", ""],
         ["import + first step (numba compile or cache load)", f"{t_import + t_first:.1f} s", "cached after first run"],
+    ]
+    first, later = np.array(solves["first"]), np.array(solves["later"])
+    per_iter = (first.sum() + later.sum()) / (first.size + later.size)
+    rows += [
+        ["UVLM: first solve of a step (median)", f"{np.median(first) * 1e3:.2f} ms",
+         "far wake evaluated, AIC refactored when needed"],
+        ["UVLM: later solves, FSI sub-iterations (median)", f"{np.median(later) * 1e3:.2f} ms", ""],
+        ["UVLM: mean per aerodynamic iteration", f"{per_iter * 1e3:.2f} ms",
+         "issue 4 target ~1 ms; SHARPy ~100 ms"],
     ]
     for name, v in sorted(timer.total.items(), key=lambda kv: -kv[1]):
         rows.append([f"  {name}", f"{v / args.steps * 1e3:.1f} ms/step", f"{100 * v / total:.0f} %"])

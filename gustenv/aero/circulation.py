@@ -65,6 +65,36 @@ def wake_strip_segments(lattice: Lattice, te_lines, ends):
     return (np.ascontiguousarray(cat(sa)), np.ascontiguousarray(cat(sb)), cat(rp), cat(rm))
 
 
+class RigidReference:
+    """Ring vertices (nv, 3) of a lattice, kept to recognise a later lattice as a rigid
+    motion of them: :meth:`match` returns the best-fit rotation (Kabsch) when every vertex
+    is within ``tol`` of the fitted rigid motion."""
+
+    def __init__(self, verts: np.ndarray):
+        y = verts - verts.mean(axis=0)
+        self.verts, self.radii = y, np.sqrt(np.einsum("ij,ij->i", y, y))
+        self.extent = float(np.abs(y).max())
+        self.probe = np.unique(np.linspace(0, verts.shape[0] - 1, 8).astype(np.int64))
+        p = verts[self.probe]
+        d = p[:, None, :] - p[None, :, :]
+        self.probe_d = np.sqrt(np.einsum("ijk,ijk->ij", d, d))
+
+    def match(self, verts: np.ndarray, tol: float):
+        """Rotation R (3, 3) with verts ≈ R·ref + t within ``tol`` [m] (at least 1e-12 of the
+        extent: round-off), else None."""
+        if verts.shape != self.verts.shape:
+            return None
+        tol = max(tol, 1e-12 * self.extent)
+        # necessary conditions first (a rigid motion keeps the distances between a few
+        # spread-out vertices, then every distance from the centroid), then the fit
+        y, h = _kernels.rigid_precheck(np.ascontiguousarray(verts), self.probe, self.probe_d,
+                                       self.verts, self.radii, 2.0 * tol)
+        if y is None:
+            return None
+        rot = _fastpath.kabsch_rotation(h)
+        return rot if _kernels.max_fit_error(self.verts, rot, y) <= tol else None
+
+
 class BoundSystem:
     """Assembles and factors the AIC of a lattice, reusing it when the geometry repeats.
 
@@ -79,15 +109,24 @@ class BoundSystem:
 
     A ``reuse_tol`` > 0 is an approximation for deforming lattices: the AIC, LU and velocity
     matrix of the cached geometry are used for any lattice within ``reuse_tol`` of a rigid
-    motion of it (error ∝ the residual; measured in ``tests/aero/test_reuse.py``).
+    motion of it (error ∝ the residual; measured in ``tests/aero/test_reuse.py``). The
+    velocity matrix may have a tighter tolerance of its own, ``velocity_tol``; it is then
+    rebuilt at the current geometry, without refactoring, when only it is out of tolerance.
+    On the flexible HALE flying open loop through turbulence the loads are far more sensitive
+    to the velocity matrix than to the AIC: over 40 steps, AIC within 50 mm and velocity
+    matrix within 5 mm keep the root moments within 0.051 N m of exact solves (both within
+    5 mm: 0.050) with 3 factorisations instead of 32. Deflected controls are different —
+    their panels rotate, which changes the AIC — so under random elevator and aileron
+    commands 20 mm / 5 mm doubles the error of 5 mm / 5 mm (0.18 against 0.088 N m).
 
     Parameters
     ----------
     core : float
         Vortex core cut-off radius [m].
     reuse_tol : float or None
-        Largest vertex residual [m] of the rigid fit for reuse (0: exact rigid motion only,
-        up to round-off of 1e-12 times the lattice extent; None: never reuse).
+        Largest vertex residual [m] of the rigid fit for reuse of the AIC and LU (0: exact
+        rigid motion only, up to round-off of 1e-12 times the lattice extent; None: never
+        reuse).
     rc : float
         Smooth (Vatistas) core radius [m]; 0 for the hard cut-off only.
     refine : int
@@ -97,53 +136,34 @@ class BoundSystem:
         solution to round-off. Within an FSI step the AIC changes by ~1e-6 relative and two or
         three steps suffice. 0: factor every new geometry. Not used when ``reuse_tol`` > 0
         (a new geometry is then factored to become the reference).
+    velocity_tol : float or None
+        The same for the bound velocity matrix (default: ``reuse_tol``; at most it).
     """
 
     def __init__(self, core: float, reuse_tol: float | None = 0.0, rc: float = 0.0,
-                 refine: int = 6):
+                 refine: int = 6, velocity_tol: float | None = None):
         if reuse_tol is not None and not float(reuse_tol) >= 0.0:
             raise ValueError(f"aic_reuse_tol must be >= 0 [m] or None; got {reuse_tol!r}")
         if int(refine) != refine or refine < 0:
             raise ValueError(f"lu_refinement must be an integer >= 0; got {refine!r}")
+        if velocity_tol is not None:
+            if reuse_tol is None or not 0.0 <= float(velocity_tol) <= float(reuse_tol):
+                raise ValueError(f"velocity_reuse_tol must be in [0, aic_reuse_tol = "
+                                 f"{reuse_tol!r}] [m]; got {velocity_tol!r}")
         self.refine = int(refine)
         self.refinements = 0         # solves accepted from refinement
         self.factorisations = 0
+        self.velocity_matrices = 0   # bound velocity matrices built
         self.core = float(core)
         self.rc4 = float(rc) ** 4
         self.reuse_tol = None if reuse_tol is None else float(reuse_tol)
-        self._ref = None             # cached vertices, centred
-        self._ref_r = None           # their distances from the centroid
+        self.velocity_tol = self.reuse_tol if velocity_tol is None else float(velocity_tol)
+        self._lu_ref: RigidReference | None = None      # geometry of the cached LU
         self._lu = None
-        self._bvel = None            # (nb, 3 * nf) velocity matrix and the frame it is in
-        self._bvel_rot = None
+        self._vel_ref: RigidReference | None = None     # geometry of the velocity matrix
+        self._bvel = None            # (nb, 3 * nf) velocity matrix, in _vel_ref's frame
         self._last_aic = None        # (ring vertices, AIC) of the last unsteady assembly
         self.assemblies = 0
-
-    def _rigid_match(self, verts: np.ndarray):
-        """Rotation R with verts ≈ R·ref + t within the tolerance, else None."""
-        ref = self._ref
-        if self.reuse_tol is None or ref is None or ref.shape != verts.shape:
-            return None
-        tol = max(self.reuse_tol, 1e-12 * self._ref_extent)
-        # necessary conditions first (a rigid motion keeps the distances between a few
-        # spread-out vertices, then every distance from the centroid), then the fit
-        y, h = _kernels.rigid_precheck(np.ascontiguousarray(verts), self._probe,
-                                       self._probe_d, self._ref, self._ref_r, 2.0 * tol)
-        if y is None:
-            return None
-        rot = _fastpath.kabsch_rotation(h)
-        if _kernels.max_fit_error(ref, rot, y) <= tol:
-            return rot
-        return None
-
-    def _set_reference(self, verts: np.ndarray):
-        y = verts - verts.mean(axis=0)
-        self._ref, self._ref_r = y, np.sqrt(np.einsum("ij,ij->i", y, y))
-        self._ref_extent = float(np.abs(y).max())
-        self._probe = np.unique(np.linspace(0, verts.shape[0] - 1, 8).astype(np.int64))
-        p = verts[self._probe]
-        d = p[:, None, :] - p[None, :, :]
-        self._probe_d = np.sqrt(np.einsum("ijk,ijk->ij", d, d))
 
     def _assemble(self, lattice: Lattice, strip):
         g = lattice.geometry
@@ -176,15 +196,18 @@ class BoundSystem:
             i = int(np.argmin(diag))
             raise ValueError(f"the influence matrix is singular near {lattice.locate_panel(i)}:"
                              " overlapping or folded panels")
-        self._bvel = self._bvel_rot = None
+        self._bvel = self._vel_ref = None
         if strip is not None:
-            self._ref, self._ref_r, self._lu = None, None, None
+            self._lu_ref, self._lu = None, None
         else:
-            self._set_reference(lattice.geometry.ring_verts.T)
-            self._lu = lu
+            self._lu_ref, self._lu = RigidReference(lattice.geometry.ring_verts.T), lu
             if self.reuse_tol:
-                self._bvel, self._bvel_rot = self._velocity_matrix(lattice), np.eye(3)
+                self._set_velocity_matrix(lattice, self._lu_ref)
         return lu
+
+    def _set_velocity_matrix(self, lattice: Lattice, ref: RigidReference):
+        self.velocity_matrices += 1
+        self._bvel, self._vel_ref = self._velocity_matrix(lattice), ref
 
     def _velocity_matrix(self, lattice: Lattice) -> np.ndarray:
         """(nb, 3 * nf) velocity at the non-trailing segment midpoints per unit ring Γ:
@@ -216,11 +239,21 @@ class BoundSystem:
         rot : (3, 3) float64
             Rotation from the cached geometry's frame to the current one.
         """
-        if strip is None:
-            rot = self._rigid_match(lattice.geometry.ring_verts.T)
+        if strip is None and self._lu_ref is not None and self.reuse_tol is not None:
+            rot = self._lu_ref.match(lattice.geometry.ring_verts.T, self.reuse_tol)
             if rot is not None:
                 return self._lu, None, rot
         return self._factor(self._assemble(lattice, strip), lattice, strip), None, np.eye(3)
+
+    def _velocities(self, lattice: Lattice, verts: np.ndarray):
+        """(bvel, rot) for a lattice the cached LU serves: the velocity matrix reused within
+        ``velocity_tol`` of a rigid motion of its geometry, else built at this one."""
+        if self._bvel is not None:
+            rot = self._vel_ref.match(verts, self.velocity_tol)
+            if rot is not None:
+                return self._bvel, rot
+        self._set_velocity_matrix(lattice, RigidReference(verts))
+        return self._bvel, np.eye(3)
 
     def circulation(self, lattice: Lattice, rhs: np.ndarray, strip=None):
         """Γ (nb,) solving ``A Γ = rhs`` for ``lattice`` (with a folded steady ``strip``).
@@ -233,16 +266,14 @@ class BoundSystem:
         -------
         gamma : (nb,) float64
         reused : None or (bvel, rot)
-            The bound velocity matrix of this geometry's factorisation (:meth:`factor`'s
-            ``bvel`` layout), when there is one — on a reuse, or after a factorisation with
-            ``reuse_tol`` > 0 — and the rotation taking its velocities to the current frame.
+            The bound velocity matrix (:meth:`_velocity_matrix` layout) when there is one —
+            on a reuse, or after a factorisation with ``reuse_tol`` > 0 — and the rotation
+            taking its velocities to the current frame.
         """
-        if strip is None:
-            rot = self._rigid_match(lattice.geometry.ring_verts.T)
-            if rot is not None:
-                if self._bvel is None:
-                    self._bvel, self._bvel_rot = self._velocity_matrix(lattice), rot
-                return self.solve(self._lu, rhs), (self._bvel, rot @ self._bvel_rot.T)
+        if strip is None and self._lu_ref is not None and self.reuse_tol is not None:
+            verts = lattice.geometry.ring_verts.T
+            if self._lu_ref.match(verts, self.reuse_tol) is not None:
+                return self.solve(self._lu, rhs), self._velocities(lattice, verts)
         aic = self._assemble(lattice, strip)
         lu = self._lu
         # with reuse_tol > 0 a fresh factorisation becomes the new reference geometry, so the

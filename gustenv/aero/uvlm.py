@@ -71,6 +71,11 @@ class UVLM:
         only — exact. > 0: an approximation for a deforming lattice (FSI sub-iterations
         within a few mm of each other), error ∝ the residual (HALE FSI step, 2 mm: nodal
         loads within 4e-5).
+    velocity_reuse_tol : float or None
+        The tolerance [m] of the bound velocity matrix at the force points, which may be
+        tighter than ``aic_reuse_tol`` (None: the same): when only it is exceeded the matrix
+        is rebuilt at the current geometry without refactoring the AIC. The loads are more
+        sensitive to it than to the AIC's (:class:`~gustenv.aero.circulation.BoundSystem`).
     wake_reuse_tol : float or None
         Within one time step the wake beyond its first row is fixed in G, so its induced
         velocity at the collocation and force points is kept from the step's first solve and
@@ -108,7 +113,7 @@ class UVLM:
                  wake_rows: int | None = None, core_radius: float = 1e-6,
                  smooth_core: float = 0.0,
                  gamma_dot_order: int = 2, aic_reuse_tol: float | None = 0.0,
-                 wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
+                 velocity_reuse_tol: float | None = None, wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
                  far_wake_opening: float = 0.0, far_wake_precision: str = "double",
                  lu_refinement: int = 6):
         if not isinstance(lattice, Lattice):
@@ -126,7 +131,8 @@ class UVLM:
         self.background = Background(background)
         self.wake_rows = wake_rows
         self.wakes = [Wake(s.name, s.n, wake_rows) for s in lattice.surfaces]
-        self.system = BoundSystem(self.core, aic_reuse_tol, self.rc, lu_refinement)
+        self.system = BoundSystem(self.core, aic_reuse_tol, self.rc, lu_refinement,
+                                  velocity_tol=velocity_reuse_tol)
         self.t = None
         self.result: AeroResult | None = None
         self._hist: list = []        # Γ of previous accepted steps, newest first

@@ -141,3 +141,49 @@ def test_far_wake_reuse_recomputes_only_the_points_that_moved():
     assert (approx.far_wake_full, approx.far_wake_partial) == (full, part + 1)
     fe = exact.solve(moved).force
     np.testing.assert_allclose(fa, fe, rtol=0, atol=1e-13 * np.linalg.norm(fe))
+
+
+def _bent(lat, tip):
+    """The lattice with every surface bent: z += tip · (y / half-span)² [m]."""
+    new = {}
+    for surf in lat.surfaces:
+        v = surf.vertices.copy()
+        y = v[..., 1]
+        v[..., 2] += tip * (y / np.abs(y).max()) ** 2
+        new[surf.name] = v
+    return lat.with_vertices(new)
+
+
+def test_velocity_matrix_tolerance_rebuilds_it_without_refactoring():
+    """aic_reuse_tol = 20 mm, velocity_reuse_tol = 5 mm: a lattice bent 10 mm from the
+    factored one keeps the LU (no factorisation) but gets a velocity matrix built at its own
+    geometry — equal to round-off (1e-13) to the matrix a fresh factorisation there builds;
+    a rigid motion of it then reuses that matrix, rotated (1e-12). A velocity tolerance above
+    the AIC's is refused, naming both."""
+    from gustenv.aero.circulation import BoundSystem
+
+    lat, s = _setup(aic_reuse_tol=0.02, velocity_reuse_tol=0.005)
+    s.advance()
+    s.solve(lat)
+    sysm = s.system
+    nf, nv = sysm.factorisations, sysm.velocity_matrices
+    bent = _bent(lat, 0.01)
+    rhs = np.ones(lat.n_panels)
+    _, (bvel, rot) = sysm.circulation(bent, rhs)
+    assert sysm.factorisations == nf and sysm.velocity_matrices == nv + 1
+    fresh = BoundSystem(sysm.core, 0.02, 0.0, 6)
+    _, (ref, _) = fresh.circulation(bent, rhs)
+    np.testing.assert_allclose(bvel, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+    assert np.array_equal(rot, np.eye(3))
+    c, sn = np.cos(0.3), np.sin(0.3)
+    R = np.array([[c, -sn, 0.0], [sn, c, 0.0], [0.0, 0.0, 1.0]])
+    moved = bent.transformed(R, [1.0, 2.0, 0.5])
+    _, (bvel2, rot2) = sysm.circulation(moved, rhs)
+    assert sysm.velocity_matrices == nv + 1 and bvel2 is bvel
+    _, (ref2, _) = BoundSystem(sysm.core, 0.02, 0.0, 6).circulation(moved, rhs)
+    nb = lat.n_panels
+    v_rot = np.einsum("ij,rjf->rif", rot2, bvel2.reshape(nb, 3, -1))
+    np.testing.assert_allclose(v_rot, ref2.reshape(nb, 3, -1), rtol=0,
+                               atol=1e-12 * np.abs(ref2).max())
+    with pytest.raises(ValueError, match=r"velocity_reuse_tol must be in \[0, aic_reuse_tol"):
+        _setup(aic_reuse_tol=0.002, velocity_reuse_tol=0.005)
