@@ -245,11 +245,13 @@ class BoundSystem:
                 return self._lu, None, rot
         return self._factor(self._assemble(lattice, strip), lattice, strip), None, np.eye(3)
 
-    def _velocities(self, lattice: Lattice, verts: np.ndarray):
-        """(bvel, rot) for a lattice the cached LU serves: the velocity matrix reused within
-        ``velocity_tol`` of a rigid motion of its geometry, else built at this one."""
+    def _velocities(self, lattice: Lattice, verts: np.ndarray, lu_rot: np.ndarray):
+        """(bvel, rot) for a lattice the cached LU serves (rotation ``lu_rot`` from its
+        geometry): the velocity matrix reused within ``velocity_tol`` of a rigid motion of its
+        geometry, else built at this one."""
         if self._bvel is not None:
-            rot = self._vel_ref.match(verts, self.velocity_tol)
+            same = self._vel_ref is self._lu_ref and self.velocity_tol == self.reuse_tol
+            rot = lu_rot if same else self._vel_ref.match(verts, self.velocity_tol)
             if rot is not None:
                 return self._bvel, rot
         self._set_velocity_matrix(lattice, RigidReference(verts))
@@ -272,8 +274,9 @@ class BoundSystem:
         """
         if strip is None and self._lu_ref is not None and self.reuse_tol is not None:
             verts = lattice.geometry.ring_verts.T
-            if self._lu_ref.match(verts, self.reuse_tol) is not None:
-                return self.solve(self._lu, rhs), self._velocities(lattice, verts)
+            rot = self._lu_ref.match(verts, self.reuse_tol)
+            if rot is not None:
+                return self.solve(self._lu, rhs), self._velocities(lattice, verts, rot)
         aic = self._assemble(lattice, strip)
         lu = self._lu
         # with reuse_tol > 0 a fresh factorisation becomes the new reference geometry, so the
