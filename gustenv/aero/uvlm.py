@@ -84,6 +84,15 @@ class UVLM:
         gradient); the points that moved further are recomputed alone. 0 (default) reuses
         only for unchanged points — exact; None never reuses. The first wake row, attached to
         the moving trailing edge, is always recomputed.
+    near_wake_reuse_tol : float or None
+        Within one time step the first wake row's strengths are fixed and its leading edge
+        moves with the trailing edge, so its induced velocity at the collocation and force
+        points changes only as the lattice moves relative to the row's trailing edge (the
+        vertex row shed at the step's start). With a tolerance [m], that velocity is kept
+        from the solve that computed it while no target has moved more than this from where
+        it was (error ≤ tol / the row length, 0.25 m on the HALE, of the row's velocity);
+        FSI sub-iterations move the HALE's lattice by 0.1 mm, then 0.01 mm. None (default):
+        recomputed at every solve — exact.
     far_wake_gradient : bool
         With ``wake_reuse_tol`` > 0: also compute the gradient of the far wake's velocity at
         the targets when it is evaluated (the step's first solve), and let later solves of
@@ -113,7 +122,9 @@ class UVLM:
                  wake_rows: int | None = None, core_radius: float = 1e-6,
                  smooth_core: float = 0.0,
                  gamma_dot_order: int = 2, aic_reuse_tol: float | None = 0.0,
-                 velocity_reuse_tol: float | None = None, wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
+                 velocity_reuse_tol: float | None = None,
+                 near_wake_reuse_tol: float | None = None,
+                 wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
                  far_wake_opening: float = 0.0, far_wake_precision: str = "double",
                  lu_refinement: int = 6):
         if not isinstance(lattice, Lattice):
@@ -139,6 +150,12 @@ class UVLM:
         if wake_reuse_tol is not None and not (float(wake_reuse_tol) >= 0.0):
             raise ValueError(f"wake_reuse_tol must be >= 0 [m] or None; got {wake_reuse_tol!r}")
         self.wake_reuse_tol = wake_reuse_tol
+        if near_wake_reuse_tol is not None and not (float(near_wake_reuse_tol) >= 0.0):
+            raise ValueError(f"near_wake_reuse_tol must be >= 0 [m] or None; got "
+                             f"{near_wake_reuse_tol!r}")
+        self.near_reuse_tol = (None if near_wake_reuse_tol is None
+                               else float(near_wake_reuse_tol))
+        self._near = None            # (step id, targets, first-row velocity) of this step
         self.far_wake_gradient = bool(far_wake_gradient)
         if not (np.isfinite(far_wake_opening) and far_wake_opening >= 0.0):
             raise ValueError(f"far_wake_opening must be finite and >= 0; got "
@@ -208,8 +225,14 @@ class UVLM:
             # first wake row at the collocation points; after the solve the bound rings and
             # the first wake row together at the force points (one grid, shared vertices)
             v_far = self._far_wake_velocity(g.targets, g.target_surface)
-            near = pack_near(g, self.wakes)
-            v_c = v_far[:nc] + velocity_from_grids(g.colloc, near, self.core, rc=self.rc)
+            if self.near_reuse_tol is None:
+                near = pack_near(g, self.wakes)
+                v_near_c = velocity_from_grids(g.colloc, near, self.core, rc=self.rc)
+                v_near_m = None
+            else:
+                v_near = self._near_wake_velocity(g)
+                v_near_c, v_near_m = v_near[:nc], v_near[nc:]
+            v_c = v_far[:nc] + v_near_c
         else:
             v_far = None
             v_c = velocity_from_segments(g.colloc, *wake_segs, self.core, rc=self.rc)
@@ -225,8 +248,11 @@ class UVLM:
             if reused is not None:
                 bvel, rot = reused
                 v_mid += (gamma @ bvel).reshape(3, -1).T @ rot.T
-                velocity_from_grids(mids, near, self.core, out=v_mid, rc=self.rc)
-            else:
+                if v_near_m is None:
+                    velocity_from_grids(mids, near, self.core, out=v_mid, rc=self.rc)
+                else:
+                    v_mid += v_near_m
+            else:                   # bound rings and first wake row in one grid, exact
                 velocity_from_grids(mids, pack_extended(g, self.wakes, gamma), self.core,
                                     out=v_mid, rc=self.rc)
         else:                       # steady: nothing is cached (reused is None)
@@ -242,6 +268,19 @@ class UVLM:
         v_all[g.force_seg] = v_mid
         gdot = gamma_dot_fn(gamma)
         return compute_loads(lattice, t, gamma, gdot, v_all, self.rho)
+
+    def _near_wake_velocity(self, g):
+        """Velocity (nt, 3) of the first wake row at all solve targets of geometry ``g``,
+        kept within the time step while no target has moved more than
+        ``near_wake_reuse_tol`` from where it was computed."""
+        c = self._near
+        if (c is not None and c[0] == self._step_id and c[1].shape == g.targets.shape
+                and np.max(np.abs(g.targets - c[1])) <= self.near_reuse_tol):
+            return c[2]
+        v = velocity_from_grids(np.ascontiguousarray(g.targets), pack_near(g, self.wakes),
+                                self.core, rc=self.rc)
+        self._near = (self._step_id, g.targets.copy(), v)
+        return v
 
     def _far_wake_velocity(self, targets, surf):
         c = self._far

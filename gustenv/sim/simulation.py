@@ -32,19 +32,21 @@ from gustenv.wind import UniformWind, WindField
 __all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_EXACT"]
 
 #: UVLM options of the coupled step (override with ``uvlm_options``): within a step's FSI
-#: iterations the far wake's induced velocity is reused at points that moved < 5 mm, and the
-#: step's first AIC factorisation and bound velocity matrix at lattices within 5 mm of a
-#: rigid motion of it; the far wake is evaluated in float32 with distant rows merged at an
-#: opening θ = 0.25 (:mod:`gustenv.aero.farfield`). Measured on the flexible HALE in regular
-#: von Kármán turbulence against the exact UVLM over 40 open-loop steps: root moments
-#: within 0.05 N m (ranges 374 N m in-plane, 119 N m out-of-plane; θ = 0.5 would give
-#: 0.14 N m); 40 -> 16 ms per step.
-UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "aic_reuse_tol": 5e-3, "far_wake_opening": 0.25,
-                 "far_wake_precision": "single"}
+#: iterations the far wake's induced velocity is reused at points that moved < 5 mm, the
+#: first wake row's while no point moved > 1 mm (sub-iterations move the lattice by
+#: ~0.1 mm), and the step's first AIC factorisation and bound velocity matrix at lattices
+#: within 5 mm of a rigid motion of it; the far wake is evaluated in float32 with distant
+#: rows merged at an opening θ = 0.25 (:mod:`gustenv.aero.farfield`). Measured on the
+#: flexible HALE in regular von Kármán turbulence against the exact UVLM: root moments
+#: within 0.05 N m over 40 open-loop steps (ranges 374 N m in-plane, 119 N m out-of-plane)
+#: and within 0.08 N m over 60 steps of random elevator and aileron commands (ranges
+#: 392 / 146 N m); 40 -> 13.5 ms per step open loop.
+UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3, "aic_reuse_tol": 5e-3,
+                 "far_wake_opening": 0.25, "far_wake_precision": "single"}
 
 #: ``uvlm_options`` for exact UVLM solves in the coupled step.
-UVLM_EXACT = {"wake_reuse_tol": 0.0, "aic_reuse_tol": 0.0, "far_wake_opening": 0.0,
-              "far_wake_precision": "double"}
+UVLM_EXACT = {"wake_reuse_tol": 0.0, "near_wake_reuse_tol": None, "aic_reuse_tol": 0.0,
+              "far_wake_opening": 0.0, "far_wake_precision": "double"}
 
 #: FSI iteration after which a step still not converged drops the quasi-Newton model's
 #: secant columns from earlier steps (typical steps converge in 4-7 iterations; under abrupt

@@ -65,6 +65,27 @@ def test_far_wake_reuse_error_bounded_by_tolerance():
     np.testing.assert_allclose(fa, fe, rtol=0, atol=1e-13 * np.linalg.norm(fe))
 
 
+def test_near_wake_reuse_error_bounded_by_tolerance():
+    """near_wake_reuse_tol = 1 mm: a lattice moved by 0.5 mm keeps the first wake row's
+    velocity (force error > 0 but < 1e-3 relative: the row's leading edge moves with the
+    trailing edge, so the error is displacement / row length (0.25 m) of the row's own
+    velocity); moved by 5 mm (> tol) it is recomputed and the solve is exact (1e-13); a
+    negative tolerance is refused by name."""
+    lat, exact = _setup()
+    _, approx = _setup(near_wake_reuse_tol=1e-3)
+    for s in (exact, approx):
+        s.advance()
+        s.solve(lat)
+    small = lat.transformed(np.eye(3), [0.0, 0.0, 0.0005])
+    fe, fa = exact.solve(small).force, approx.solve(small).force
+    assert 0 < np.linalg.norm(fa - fe) <= 1e-3 * np.linalg.norm(fe)
+    big = lat.transformed(np.eye(3), [0.0, 0.0, 0.005])
+    fe, fa = exact.solve(big).force, approx.solve(big).force
+    np.testing.assert_allclose(fa, fe, rtol=0, atol=1e-13 * np.linalg.norm(fe))
+    with pytest.raises(ValueError, match="near_wake_reuse_tol must be >= 0"):
+        _setup(near_wake_reuse_tol=-1e-3)
+
+
 def test_rigid_motion_reuses_factorisation_exactly():
     """A lattice moved rigidly (rotation about a random axis + translation) within a step
     reuses the LU and the rotated bound-velocity matrix (no new assembly) and gives the same
