@@ -163,46 +163,45 @@ def _partition(k, q0, tlo, thi, lo, hi, ln, theta, fmax, rr):
 
 
 @njit(inline="always", **_OPTS)
+def _pair(R, a, b, j, g, cut, core, zero):
+    """Biot–Savart of segment a -> b (circulation g / 4π) at lane j of a block, in R's dtype:
+    (k, cx, cy, cz, c2) with velocity k c, c = r1 × r2, c2 = |c|²; zero inside the cut-off
+    (cut = core² l²)."""
+    cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
+    cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
+    cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
+    c2 = cx * cx + cy * cy + cz * cz
+    n1 = R[a, 3, j]
+    n2 = R[b, 3, j]
+    nn = n1 * n2
+    den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
+                + R[a, 2, j] * R[b, 2, j])
+    ok = (c2 > cut) & (n1 > core) & (n2 > core)
+    k = g * (n1 + n2) / den if ok else zero
+    return k, cx, cy, cz, c2
+
+
+@njit(inline="always", **_OPTS)
 def _segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
     """Accumulate the segments a -> a + step, a in [a0, a1) (circulation ga[a], cut-off
     la[a] = core² l², smooth core lr[a] = rc⁴ l⁴), at one block of targets; all arithmetic in
-    R's dtype."""
+    R's dtype. The smooth core takes its own loop so the plain one vectorises."""
     for a in range(a0, a1):
         g = ga[a]
         if g == zero:
             continue
-        b = a + step
-        cut = la[a]
+        g = g * i4p
         if rc4 > 0.0:
             sm = lr[a]
             for j in range(_BLOCK):
-                cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-                cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-                cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-                c2 = cx * cx + cy * cy + cz * cz
-                n1 = R[a, 3, j]
-                n2 = R[b, 3, j]
-                nn = n1 * n2
-                den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                            + R[a, 2, j] * R[b, 2, j])
-                ok = (c2 > cut) & (n1 > core) & (n2 > core)
-                k = g * i4p * (n1 + n2) / den * c2 / np.sqrt(c2 * c2 + sm) if ok else zero
+                k, cx, cy, cz, c2 = _pair(R, a, a + step, j, g, la[a], core, zero)
+                k = k * c2 / np.sqrt(c2 * c2 + sm)
                 ux[j] += k * cx
                 uy[j] += k * cy
                 uz[j] += k * cz
         else:
             for j in range(_BLOCK):
-                cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-                cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-                cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-                c2 = cx * cx + cy * cy + cz * cz
-                n1 = R[a, 3, j]
-                n2 = R[b, 3, j]
-                nn = n1 * n2
-                den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                            + R[a, 2, j] * R[b, 2, j])
-                ok = (c2 > cut) & (n1 > core) & (n2 > core)
-                k = g * i4p * (n1 + n2) / den if ok else zero
+                k, cx, cy, cz, c2 = _pair(R, a, a + step, j, g, la[a], core, zero)
                 ux[j] += k * cx
                 uy[j] += k * cy
                 uz[j] += k * cz

@@ -48,12 +48,16 @@ def test_same_geometry_reuses_lu_exactly():
     assert np.array_equal(r1.panel_force, r2.panel_force)
 
 
-def test_far_wake_reuse_error_bounded_by_tolerance():
-    """wake_reuse_tol = 1 mm: points moved by 0.5 mm reuse the far-wake velocity (force error
-    > 0 but < 1e-3 relative: the error scales as displacement / distance to the wake, ~0.4 %
-    per 5 mm here); points moved by 5 mm (> tol) are recomputed exactly (1e-13)."""
+@pytest.mark.parametrize("option", ["wake_reuse_tol", "near_wake_reuse_tol"])
+def test_wake_reuse_error_bounded_by_tolerance(option):
+    """A 1 mm reuse tolerance for the far wake's velocity (``wake_reuse_tol``) or the first
+    wake row's (``near_wake_reuse_tol``): a lattice moved by 0.5 mm keeps it (force error > 0
+    but < 1e-3 relative: the error scales as displacement / distance to the wake rows, ~0.4 %
+    per 5 mm here; the first row's leading edge moves with the trailing edge, so its error
+    is displacement / row length, 0.25 m); moved by 5 mm (> tol) it is recomputed and the
+    solve is exact (1e-13). A negative tolerance is refused by name."""
     lat, exact = _setup(wake_reuse_tol=None)
-    _, approx = _setup(wake_reuse_tol=1e-3)
+    _, approx = _setup(**{option: 1e-3})
     for s in (exact, approx):
         s.advance()
         s.solve(lat)
@@ -63,27 +67,8 @@ def test_far_wake_reuse_error_bounded_by_tolerance():
     big = lat.transformed(np.eye(3), [0.0, 0.0, 0.005])
     fe, fa = exact.solve(big).force, approx.solve(big).force
     np.testing.assert_allclose(fa, fe, rtol=0, atol=1e-13 * np.linalg.norm(fe))
-
-
-def test_near_wake_reuse_error_bounded_by_tolerance():
-    """near_wake_reuse_tol = 1 mm: a lattice moved by 0.5 mm keeps the first wake row's
-    velocity (force error > 0 but < 1e-3 relative: the row's leading edge moves with the
-    trailing edge, so the error is displacement / row length (0.25 m) of the row's own
-    velocity); moved by 5 mm (> tol) it is recomputed and the solve is exact (1e-13); a
-    negative tolerance is refused by name."""
-    lat, exact = _setup()
-    _, approx = _setup(near_wake_reuse_tol=1e-3)
-    for s in (exact, approx):
-        s.advance()
-        s.solve(lat)
-    small = lat.transformed(np.eye(3), [0.0, 0.0, 0.0005])
-    fe, fa = exact.solve(small).force, approx.solve(small).force
-    assert 0 < np.linalg.norm(fa - fe) <= 1e-3 * np.linalg.norm(fe)
-    big = lat.transformed(np.eye(3), [0.0, 0.0, 0.005])
-    fe, fa = exact.solve(big).force, approx.solve(big).force
-    np.testing.assert_allclose(fa, fe, rtol=0, atol=1e-13 * np.linalg.norm(fe))
-    with pytest.raises(ValueError, match="near_wake_reuse_tol must be >= 0"):
-        _setup(near_wake_reuse_tol=-1e-3)
+    with pytest.raises(ValueError, match=f"{option} must be >= 0"):
+        _setup(**{option: -1e-3})
 
 
 def test_rigid_motion_reuses_factorisation_exactly():
