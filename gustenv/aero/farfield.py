@@ -356,7 +356,8 @@ def far_wake_velocity(targets: np.ndarray, groups: np.ndarray, pack: FarWake, *,
     targets : (nt, 3) float64
     groups : (nt,) int
         A label per target (e.g. its surface); blocks of 16 targets are formed within a
-        label, so a block's bounding box — and with it the rows merged for it — stays local.
+        label, along its longest extent, so a block's bounding box — and with it the rows
+        merged for it — stays local.
     pack : FarWake
         From :func:`pack_far_wake`.
     core, rc : float
@@ -380,7 +381,14 @@ def far_wake_velocity(targets: np.ndarray, groups: np.ndarray, pack: FarWake, *,
     if nt == 0 or pack.rows.size == 0:
         return out
     groups = np.asarray(groups)
-    order = np.argsort(groups, kind="stable")
+    # within a group, targets along its longest extent, so that a block of 16 is compact (a
+    # wing's block then spans a few metres, not the semi-span: tighter boxes, more merging)
+    key = np.empty(nt)
+    for label in np.unique(groups):
+        sel = groups == label
+        pts = targets[sel]
+        key[sel] = pts[:, int(np.argmax(np.ptp(pts, axis=0)))]
+    order = np.lexsort((key, groups))
     labels = groups[order]
     group_off = np.flatnonzero(np.r_[True, labels[1:] != labels[:-1], True]).astype(np.int64)
     dt = PRECISIONS[precision]

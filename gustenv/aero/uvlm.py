@@ -108,7 +108,7 @@ class UVLM:
         circulation, in runs of 2, 4, ... 16 as the rows recede (a one-dimensional tree code;
         error O(θ²) of the merged rows' contribution; :mod:`gustenv.aero.farfield`). 0
         (default): every row — exact. On the flexible HALE in turbulence, θ = 0.25: the far
-        wake's velocity within 1.5e-4 m/s (1e-3 of its largest value) from 46 % of the rows.
+        wake's velocity within 1e-4 m/s (6.5e-4 of its largest value), 2x faster.
     far_wake_precision : {"double", "single"}
         Arithmetic of the far-wake evaluation (sums are double either way). "single": float32
         segments, ~1e-6 relative error, ~1.5x faster. Default "double".
