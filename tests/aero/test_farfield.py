@@ -42,10 +42,12 @@ def _exact(targets, wakes, core=1e-6, rc=0.0):
 def test_exact_rows_in_double_equal_the_grid_kernel(rc):
     """θ = 0, double precision: the same sum of Biot–Savart segments as
     :func:`velocity_from_grids` on the "far" packing (rows >= 1), so equal to round-off
-    (1e-12 relative), with the hard core and with a 0.3 m Vatistas core; two wakes of
-    different sizes, targets far from the origin of G (a kilometre flown)."""
+    (1e-12 relative), with the hard core and with a 0.3 m Vatistas core; wakes of
+    different sizes and one of a single row (its far part is the closing segment alone),
+    targets far from the origin of G (a kilometre flown)."""
     rng = np.random.default_rng(3)
-    wakes = [_wavy_wake(rng, 12, 10), _wavy_wake(rng, 5, 4, x0=1.5, z0=0.4, span=3.0)]
+    wakes = [_wavy_wake(rng, 12, 10), _wavy_wake(rng, 5, 4, x0=1.5, z0=0.4, span=3.0),
+             _wavy_wake(rng, 1, 3, x0=1.2, z0=-0.3, span=2.0)]
     t, lab = _targets(rng, 53)
     shift = np.array([1000.0, 0.0, 30.0])
     for w in wakes:
