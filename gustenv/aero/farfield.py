@@ -19,10 +19,11 @@ its circulation and only convects, but relative to the aircraft it moves by one 
 0.25 m on the HALE) and the targets deform with the beam, so the per-row influence changes by
 O(U Δt / d) each step; a row hierarchy gets the same saving without a drift to control.
 
-*Single precision* (``precision="single"``). The relative vectors are formed in double (the
-aircraft flies kilometres from the origin of G), then every segment is evaluated in float32
-(8 lanes per AVX2 register, reciprocal estimates) and summed per ring row into float64:
-~1e-6 relative error, far below the discretisation.
+*Single precision* (``precision="single"``). Targets and vertices are shifted to the
+targets' centroid in double (the aircraft flies kilometres from the origin of G), then every
+segment is evaluated in float32 (8 lanes per AVX2 register, reciprocal estimates) and each
+wake's sum at a block is added to float64: ~2e-6 relative error, far below the
+discretisation; ~1.5× faster on this project's reference core (AMD znver1).
 
 With θ = 0 and double precision the result equals
 :func:`gustenv.aero.wake.velocity_from_grids` of the ``"far"`` packing to round-off.
