@@ -68,9 +68,13 @@ def wake_strip_segments(lattice: Lattice, te_lines, ends):
 class RigidReference:
     """Ring vertices (nv, 3) of a lattice, kept to recognise a later lattice as a rigid
     motion of them: :meth:`match` returns the best-fit rotation (Kabsch) when every vertex
-    is within ``tol`` of the fitted rigid motion."""
+    is within ``tol`` of the fitted rigid motion — and, given the panel ``normals`` (nb, 3)
+    here and a ``normal_tol``, every normal within that angle [rad] of its rotated
+    reference (a deflected control surface turns its panels' normals far more than the
+    bending that moves its vertices as much)."""
 
-    def __init__(self, verts: np.ndarray):
+    def __init__(self, verts: np.ndarray, normals: np.ndarray | None = None):
+        self.normals = None if normals is None else normals.copy()
         y = verts - verts.mean(axis=0)
         self.verts, self.radii = y, np.sqrt(np.einsum("ij,ij->i", y, y))
         self.extent = float(np.abs(y).max())
@@ -79,9 +83,11 @@ class RigidReference:
         d = p[:, None, :] - p[None, :, :]
         self.probe_d = np.sqrt(np.einsum("ijk,ijk->ij", d, d))
 
-    def match(self, verts: np.ndarray, tol: float):
+    def match(self, verts: np.ndarray, tol: float, normals: np.ndarray | None = None,
+              normal_tol: float | None = None):
         """Rotation R (3, 3) with verts ≈ R·ref + t within ``tol`` [m] (at least 1e-12 of the
-        extent: round-off), else None."""
+        extent: round-off) and, with ``normal_tol``, ``normals`` within ``normal_tol`` [rad]
+        of R·(reference normals); else None."""
         if verts.shape != self.verts.shape:
             return None
         tol = max(tol, 1e-12 * self.extent)
@@ -92,7 +98,13 @@ class RigidReference:
         if y is None:
             return None
         rot = _fastpath.kabsch_rotation(h)
-        return rot if _kernels.max_fit_error(self.verts, rot, y) <= tol else None
+        if _kernels.max_fit_error(self.verts, rot, y) > tol:
+            return None
+        if normal_tol is not None and self.normals is not None:
+            turned = np.einsum("ij,ij->i", normals, self.normals @ rot.T)
+            if not turned.min() >= np.cos(normal_tol):
+                return None
+        return rot
 
 
 class BoundSystem:
@@ -138,10 +150,19 @@ class BoundSystem:
         (a new geometry is then factored to become the reference).
     velocity_tol : float or None
         The same for the bound velocity matrix (default: ``reuse_tol``; at most it).
+    normal_tol : float or None
+        With ``reuse_tol`` > 0, the LU is reused only if every panel normal is also within
+        this angle [rad] of its rotated reference (:meth:`RigidReference.match`): a
+        deflected flap turns its normals by the deflection while moving its vertices only
+        deflection × flap chord. Measured on the flexible HALE: ``reuse_tol`` 20 mm with
+        ``normal_tol`` 5e-3 rad and ``velocity_tol`` 5 mm — 16 instead of 32 factorisations
+        in 40 open-loop steps at the same accuracy, and under random elevator and aileron
+        commands as accurate as 5 mm alone (the deflection changes refactor each step).
     """
 
     def __init__(self, core: float, reuse_tol: float | None = 0.0, rc: float = 0.0,
-                 refine: int = 6, velocity_tol: float | None = None):
+                 refine: int = 6, velocity_tol: float | None = None,
+                 normal_tol: float | None = None):
         if reuse_tol is not None and not float(reuse_tol) >= 0.0:
             raise ValueError(f"aic_reuse_tol must be >= 0 [m] or None; got {reuse_tol!r}")
         if int(refine) != refine or refine < 0:
@@ -150,6 +171,10 @@ class BoundSystem:
             if reuse_tol is None or not 0.0 <= float(velocity_tol) <= float(reuse_tol):
                 raise ValueError(f"velocity_reuse_tol must be in [0, aic_reuse_tol = "
                                  f"{reuse_tol!r}] [m]; got {velocity_tol!r}")
+        if normal_tol is not None and not 0.0 < float(normal_tol) < np.pi:
+            raise ValueError(f"aic_normal_tol must be in (0, pi) [rad] or None; got "
+                             f"{normal_tol!r}")
+        self.normal_tol = None if normal_tol is None else float(normal_tol)
         self.refine = int(refine)
         self.refinements = 0         # solves accepted from refinement
         self.factorisations = 0
@@ -200,7 +225,8 @@ class BoundSystem:
         if strip is not None:
             self._lu_ref, self._lu = None, None
         else:
-            self._lu_ref, self._lu = RigidReference(lattice.geometry.ring_verts.T), lu
+            g = lattice.geometry
+            self._lu_ref, self._lu = RigidReference(g.ring_verts.T, g.normals), lu
             if self.reuse_tol:
                 self._set_velocity_matrix(lattice, self._lu_ref)
         return lu
@@ -240,7 +266,8 @@ class BoundSystem:
             Rotation from the cached geometry's frame to the current one.
         """
         if strip is None and self._lu_ref is not None and self.reuse_tol is not None:
-            rot = self._lu_ref.match(lattice.geometry.ring_verts.T, self.reuse_tol)
+            g = lattice.geometry
+            rot = self._lu_ref.match(g.ring_verts.T, self.reuse_tol, g.normals, self.normal_tol)
             if rot is not None:
                 return self._lu, None, rot
         return self._factor(self._assemble(lattice, strip), lattice, strip), None, np.eye(3)
@@ -274,7 +301,8 @@ class BoundSystem:
         """
         if strip is None and self._lu_ref is not None and self.reuse_tol is not None:
             verts = lattice.geometry.ring_verts.T
-            rot = self._lu_ref.match(verts, self.reuse_tol)
+            rot = self._lu_ref.match(verts, self.reuse_tol, lattice.geometry.normals,
+                                     self.normal_tol)
             if rot is not None:
                 return self.solve(self._lu, rhs), self._velocities(lattice, verts, rot)
         aic = self._assemble(lattice, strip)

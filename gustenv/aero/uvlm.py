@@ -71,6 +71,13 @@ class UVLM:
         only — exact. > 0: an approximation for a deforming lattice (FSI sub-iterations
         within a few mm of each other), error ∝ the residual (HALE FSI step, 2 mm: nodal
         loads within 4e-5).
+    aic_normal_tol : float or None
+        With ``aic_reuse_tol`` > 0, also require every panel normal within this angle [rad]
+        of its rotated reference before reusing the LU (None: no such check). The AIC's rows
+        are normal-washes, so a deflected control surface — whose panels turn by the
+        deflection while its vertices move only deflection × flap chord — invalidates them
+        long before a bending wing does; with it the tolerance on the vertices can be
+        several times larger (:class:`~gustenv.aero.circulation.BoundSystem`).
     velocity_reuse_tol : float or None
         The tolerance [m] of the bound velocity matrix at the force points, which may be
         tighter than ``aic_reuse_tol`` (None: the same): when only it is exceeded the matrix
@@ -122,7 +129,7 @@ class UVLM:
                  wake_rows: int | None = None, core_radius: float = 1e-6,
                  smooth_core: float = 0.0,
                  gamma_dot_order: int = 2, aic_reuse_tol: float | None = 0.0,
-                 velocity_reuse_tol: float | None = None,
+                 velocity_reuse_tol: float | None = None, aic_normal_tol: float | None = None,
                  near_wake_reuse_tol: float | None = None,
                  wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
                  far_wake_opening: float = 0.0, far_wake_precision: str = "double",
@@ -143,7 +150,7 @@ class UVLM:
         self.wake_rows = wake_rows
         self.wakes = [Wake(s.name, s.n, wake_rows) for s in lattice.surfaces]
         self.system = BoundSystem(self.core, aic_reuse_tol, self.rc, lu_refinement,
-                                  velocity_tol=velocity_reuse_tol)
+                                  velocity_tol=velocity_reuse_tol, normal_tol=aic_normal_tol)
         self.t = None
         self.result: AeroResult | None = None
         self._hist: list = []        # Γ of previous accepted steps, newest first

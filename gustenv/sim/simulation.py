@@ -34,19 +34,23 @@ __all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_EXACT"]
 #: UVLM options of the coupled step (override with ``uvlm_options``): within a step's FSI
 #: iterations the far wake's induced velocity is reused at points that moved < 5 mm, the
 #: first wake row's while no point moved > 1 mm (sub-iterations move the lattice by
-#: ~0.1 mm), and the step's first AIC factorisation and bound velocity matrix at lattices
-#: within 5 mm of a rigid motion of it; the far wake is evaluated in float32 with distant
-#: rows merged at an opening θ = 0.25 (:mod:`gustenv.aero.farfield`). Measured on the
-#: flexible HALE in regular von Kármán turbulence against the exact UVLM: root moments
-#: within 0.05 N m over 40 open-loop steps (ranges 374 N m in-plane, 119 N m out-of-plane)
-#: and within 0.08 N m over 60 steps of random elevator and aileron commands (ranges
-#: 392 / 146 N m); 40 -> 13.5 ms per step open loop.
-UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3, "aic_reuse_tol": 5e-3,
-                 "far_wake_opening": 0.25, "far_wake_precision": "single"}
+#: ~0.1 mm); the AIC's LU is reused within 20 mm of a rigid motion of the factored lattice
+#: as long as no panel normal turned by more than 5e-3 rad (a deflected control surface
+#: does), the bound velocity matrix within 5 mm (the loads are far more sensitive to it);
+#: the far wake is evaluated in float32 with distant rows merged at an opening θ = 0.25
+#: (:mod:`gustenv.aero.farfield`). Measured on the flexible HALE in regular von Kármán
+#: turbulence against the exact UVLM: root moments within 0.064 N m over 40 open-loop steps
+#: (ranges 374 N m in-plane, 119 N m out-of-plane) and within 0.082 N m over 60 steps of
+#: random elevator and aileron commands (ranges 392 / 146 N m) — the FSI tolerance's own
+#: noise; 40 -> 12.1 ms per step open loop, 51 -> 17 ms with random commands.
+UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3, "aic_reuse_tol": 2e-2,
+                 "aic_normal_tol": 5e-3, "velocity_reuse_tol": 5e-3, "far_wake_opening": 0.25,
+                 "far_wake_precision": "single"}
 
 #: ``uvlm_options`` for exact UVLM solves in the coupled step.
 UVLM_EXACT = {"wake_reuse_tol": 0.0, "near_wake_reuse_tol": None, "aic_reuse_tol": 0.0,
-              "far_wake_opening": 0.0, "far_wake_precision": "double"}
+              "aic_normal_tol": None, "velocity_reuse_tol": None, "far_wake_opening": 0.0,
+              "far_wake_precision": "double"}
 
 #: FSI iteration after which a step still not converged drops the quasi-Newton model's
 #: secant columns from earlier steps (typical steps converge in 4-7 iterations; under abrupt

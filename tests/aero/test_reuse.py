@@ -193,3 +193,28 @@ def test_velocity_matrix_tolerance_rebuilds_it_without_refactoring():
                                atol=1e-12 * np.abs(ref2).max())
     with pytest.raises(ValueError, match=r"velocity_reuse_tol must be in \[0, aic_reuse_tol"):
         _setup(aic_reuse_tol=0.002, velocity_reuse_tol=0.005)
+
+
+def test_normal_tolerance_refactors_for_a_deflected_flap_not_for_bending():
+    """aic_reuse_tol = 20 mm with aic_normal_tol = 5e-3 rad: a trailing-edge flap (last
+    chordwise panel row, 1/3 m) deflected 0.02 rad moves its vertices only 6.7 mm — within
+    the 20 mm of a rigid fit — but turns its panels' normals by 0.02 rad, so the AIC is
+    refactored; bending of 2 mm at the tips (normals turned ≤ 2e-3 rad) reuses it, as the
+    flap does without the normal tolerance. Out-of-range tolerances are refused by name."""
+    def deflect(lat, delta):
+        v = lat.surfaces[0].vertices.copy()
+        v[-1, :, 2] += (v[-1, :, 0] - v[-2, :, 0]) * np.tan(delta)
+        return lat.with_vertices({lat.surfaces[0].name: v})
+
+    for normal_tol, flap_refactors in ((5e-3, True), (None, False)):
+        lat, s = _setup(aic_reuse_tol=0.02, aic_normal_tol=normal_tol)
+        s.advance()
+        s.solve(lat)
+        n = s.system.factorisations
+        s.solve(_bent(lat, 0.002))
+        assert s.system.factorisations == n
+        s.solve(deflect(lat, 0.02))
+        assert s.system.factorisations == n + int(flap_refactors)
+    for bad in (0.0, -1e-3, 4.0):
+        with pytest.raises(ValueError, match="aic_normal_tol must be in"):
+            _setup(aic_normal_tol=bad)
