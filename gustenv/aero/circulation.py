@@ -75,6 +75,7 @@ class RigidReference:
 
     def __init__(self, verts: np.ndarray, normals: np.ndarray | None = None):
         self.normals = None if normals is None else normals.copy()
+        self.last_error = np.inf     # residual [m] of the last successful match
         y = verts - verts.mean(axis=0)
         self.verts, self.radii = y, np.sqrt(np.einsum("ij,ij->i", y, y))
         self.extent = float(np.abs(y).max())
@@ -87,7 +88,8 @@ class RigidReference:
               normal_tol: float | None = None):
         """Rotation R (3, 3) with verts ≈ R·ref + t within ``tol`` [m] (at least 1e-12 of the
         extent: round-off) and, with ``normal_tol``, ``normals`` within ``normal_tol`` [rad]
-        of R·(reference normals); else None."""
+        of R·(reference normals); else None. A match leaves its largest vertex residual
+        [m] in ``last_error``."""
         if verts.shape != self.verts.shape:
             return None
         tol = max(tol, 1e-12 * self.extent)
@@ -98,12 +100,14 @@ class RigidReference:
         if y is None:
             return None
         rot = _fastpath.kabsch_rotation(h)
-        if _kernels.max_fit_error(self.verts, rot, y) > tol:
+        err = _kernels.max_fit_error(self.verts, rot, y)
+        if err > tol:
             return None
         if normal_tol is not None and self.normals is not None:
             turned = np.einsum("ij,ij->i", normals, self.normals @ rot.T)
             if not turned.min() >= np.cos(normal_tol):
                 return None
+        self.last_error = err
         return rot
 
 
@@ -277,7 +281,10 @@ class BoundSystem:
         geometry): the velocity matrix reused within ``velocity_tol`` of a rigid motion of its
         geometry, else built at this one."""
         if self._bvel is not None:
-            same = self._vel_ref is self._lu_ref and self.velocity_tol == self.reuse_tol
+            # the LU's fit serves when the matrix shares its geometry and is close enough
+            same = (self._vel_ref is self._lu_ref
+                    and self._lu_ref.last_error <= max(self.velocity_tol,
+                                                       1e-12 * self._lu_ref.extent))
             rot = lu_rot if same else self._vel_ref.match(verts, self.velocity_tol)
             if rot is not None:
                 return self._bvel, rot
