@@ -36,7 +36,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-__all__ = ["FarWake", "pack_far_wake", "far_wake_velocity", "MAX_MERGE", "PRECISIONS"]
+__all__ = ["FarWake", "pack_far_wake", "pack_ring_grids", "pack_lattice", "far_wake_velocity",
+           "MAX_MERGE", "PRECISIONS"]
 
 #: Most ring rows merged into one.
 MAX_MERGE = 16
@@ -49,7 +50,12 @@ _OPTS = dict(cache=True, fastmath=True, error_model="numpy")
 
 
 class FarWake(NamedTuple):
-    """All wakes packed for :func:`far_wake_velocity` (vertex rows 0..K of each wake, G)."""
+    """Ring grids packed for :func:`far_wake_velocity` (vertex rows 0..K of each grid, G).
+
+    Ring row 0 of a grid is not evaluated: its circulation only enters the spanwise segment
+    on vertex row 1 (``Γ_1 − Γ_0``; for a wake, row 0 is the near row evaluated elsewhere).
+    Likewise the grid may continue behind its last row with rings of circulation ``tail``
+    evaluated elsewhere (0 for a wake's end: the last spanwise segment closes the rings)."""
 
     verts: np.ndarray      #: (3, nv) vertices [m], wake by wake, row-major (K+1) × (N+1)
     off: np.ndarray        #: (nw,) first vertex of each wake
@@ -61,29 +67,67 @@ class FarWake(NamedTuple):
     row_hi: np.ndarray
     row_len: np.ndarray    #: (n_vertex_rows,) longest edge to the next vertex row [m]
     row_off: np.ndarray    #: (nw,) first vertex row of each wake
+    tail: np.ndarray       #: (sum N,) circulation continuing behind each grid's last row
+    toff: np.ndarray       #: (nw,) first entry of each grid in ``tail``
+
+
+def pack_ring_grids(verts, gammas, tails=None) -> FarWake:
+    """Pack ring grids: vertices ``verts[i]`` (K+1, N+1, 3) [m], G, ring circulations
+    ``gammas[i]`` (K, N) [m²/s] and optional ``tails[i]`` (N,) (default 0); see
+    :class:`FarWake` for what rows 0 and the tail mean."""
+    ints = lambda x: np.array(x, dtype=np.int64)  # noqa: E731
+    if not verts:
+        z = np.zeros((0, 3))
+        e = np.zeros(0, np.int64)
+        return FarWake(np.zeros((3, 0)), e, e, e, np.zeros(0), e, z, z, np.zeros(0), e,
+                       np.zeros(0), e)
+    rows = ints([g.shape[0] for g in gammas])
+    cols = ints([g.shape[1] for g in gammas])
+    pts = np.concatenate([v.reshape(-1, 3) for v in verts])
+    vt = np.ascontiguousarray(pts.T)
+    sizes = (rows + 1) * (cols + 1)
+    off = ints(np.concatenate([[0], np.cumsum(sizes)[:-1]]))
+    gamma = np.ascontiguousarray(np.concatenate([g.reshape(-1) for g in gammas]))
+    goff = ints(np.concatenate([[0], np.cumsum(rows * cols)[:-1]]))
+    row_off = ints(np.concatenate([[0], np.cumsum(rows + 1)[:-1]]))
+    toff = ints(np.concatenate([[0], np.cumsum(cols)[:-1]]))
+    tail = (np.zeros(int(cols.sum())) if tails is None
+            else np.ascontiguousarray(np.concatenate(tails), dtype=np.float64))
+    n_vrows = int((rows + 1).sum())
+    lo, hi, ln = np.empty((n_vrows, 3)), np.empty((n_vrows, 3)), np.zeros(n_vrows)
+    _row_boxes(vt, off, rows, cols, row_off, lo, hi, ln)
+    return FarWake(vt, off, rows, cols, gamma, goff, lo, hi, ln, row_off, tail, toff)
 
 
 def pack_far_wake(wakes) -> FarWake:
     """Pack the wakes (sequence of :class:`~gustenv.aero.wake.Wake`); those with no rows are
     left out."""
     live = [w for w in wakes if w.rows > 0]
-    ints = lambda x: np.array(x, dtype=np.int64)  # noqa: E731
-    if not live:
-        z = np.zeros((0, 3))
-        e = np.zeros(0, np.int64)
-        return FarWake(np.zeros((3, 0)), e, e, e, np.zeros(0), e, z, z, np.zeros(0), e)
-    verts = np.ascontiguousarray(np.concatenate([w.vertices.reshape(-1, 3) for w in live]).T)
-    sizes = [w.vertices.shape[0] * w.vertices.shape[1] for w in live]
-    rows = ints([w.rows for w in live])
-    cols = ints([w.n for w in live])
-    off = ints(np.concatenate([[0], np.cumsum(sizes)[:-1]]))
-    gamma = np.ascontiguousarray(np.concatenate([w.gamma.reshape(-1) for w in live]))
-    goff = ints(np.concatenate([[0], np.cumsum(rows * cols)[:-1]]))
-    row_off = ints(np.concatenate([[0], np.cumsum(rows + 1)[:-1]]))
-    n_vrows = int((rows + 1).sum())
-    lo, hi, ln = np.empty((n_vrows, 3)), np.empty((n_vrows, 3)), np.zeros(n_vrows)
-    _row_boxes(verts, off, rows, cols, row_off, lo, hi, ln)
-    return FarWake(verts, off, rows, cols, gamma, goff, lo, hi, ln, row_off)
+    return pack_ring_grids([w.vertices for w in live], [w.gamma for w in live])
+
+
+def pack_lattice(rings, gamma, wakes, offsets) -> FarWake:
+    """The bound rings and each wake's first row as ring grids: per surface, its ring
+    vertices ``rings[k]`` (M+1, N+1, 3) [m] with circulations ``gamma[offsets[k]:...]``
+    (M N,) behind an unevaluated zero row, then wake row 0 (when the wake has rows) whose
+    trailing side is left to the far wake (:func:`pack_far_wake`, which carries
+    ``Γ_1 − Γ_0`` there). Evaluated with the same kernel as the far wake, so that the bound
+    velocity at all solve targets costs one blocked (and optionally merged and float32)
+    pass."""
+    verts, gams, tails = [], [], []
+    for k, (R, w) in enumerate(zip(rings, wakes)):
+        m, n = R.shape[0] - 1, R.shape[1] - 1
+        gb = gamma[offsets[k]:offsets[k] + m * n].reshape(m, n)
+        zero = np.zeros((1, n))
+        if w.rows > 0:
+            verts.append(np.concatenate([R[:1], R, w.vertices[1:2]]))
+            gams.append(np.concatenate([zero, gb, w.gamma[:1]]))
+            tails.append(w.gamma[0])
+        else:
+            verts.append(np.concatenate([R[:1], R]))
+            gams.append(np.concatenate([zero, gb]))
+            tails.append(zero[0])
+    return pack_ring_grids(verts, gams, tails)
 
 
 @njit(inline="always", **_OPTS)
@@ -209,25 +253,27 @@ def _segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
 
 
 @njit(**_OPTS)
-def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, verts, core2, rc4, mean, gsp, gch,
-                 lsp, lch, rsp, rch):
+def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, tail, toff, verts, core2, rc4, mean,
+                 gsp, gch, lsp, lch, rsp, rch):
     """Strengths and cut-offs of wake w's coarse grid (vertex rows rr[0..m], local vertex
     a = q (N+1) + j) into row w of the scratch arrays, from coarse row q0 on (the rows
     before it are those of the previous call): spanwise a -> a + 1 carries the difference
     of the mean circulations of the runs behind and ahead of vertex row rr[q] (ring row 0
-    ahead of the first, nothing behind the last), chordwise a -> a + N + 1 the difference
-    of run q's mean circulation across column j. ``mean`` (K + 2, N + 2) is kept for wake w
+    ahead of the first, the grid's ``tail`` behind the last), chordwise a -> a + N + 1 the
+    difference of run q's mean circulation across column j. ``mean`` (K + 2, N + 2) is kept for wake w
     between calls."""
     n = cols[w]
     st = n + 1
-    for q in range(q0, m + 2):      # mean row 0: ring row 0 (near wake); row m + 1: zero
+    for q in range(q0, m + 2):      # mean row 0: ring row 0 (near wake); row m + 1: the tail
         mean[q, 0] = 0.0
         mean[q, n + 1] = 0.0
         for j in range(n):
             s = 0.0
             if q == 0:
                 s = gamma[goff[w] + j]
-            elif q <= m:
+            elif q == m + 1:
+                s = tail[toff[w] + j]
+            else:
                 for r in range(rr[q - 1], rr[q]):
                     s += gamma[goff[w] + r * n + j]
                 s /= rr[q] - rr[q - 1]
@@ -252,8 +298,8 @@ def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, verts, core2, rc4, mean, 
 
 @njit(**_OPTS)
 def _far_wake_kernel(targets, order, group_off, origin, verts, vloc, off, rows, cols, gamma,
-                     goff, row_lo, row_hi, row_len, row_off, theta, fmax, core, rc4, R, gsp,
-                     gch, lsp, lch, rsp, rch, tp, ux, uy, uz, consts, out):
+                     goff, tail, toff, row_lo, row_hi, row_len, row_off, theta, fmax, core, rc4,
+                     R, gsp, gch, lsp, lch, rsp, rch, tp, ux, uy, uz, consts, out):
     """Add the far wake's velocity at ``targets[order]`` to ``out``, in blocks of 16 targets
     within each group ``order[group_off[g]:group_off[g + 1]]``.
 
@@ -309,8 +355,8 @@ def _far_wake_kernel(targets, order, group_off, origin, verts, vloc, off, rows, 
                         q_new = q
                         break
                 if q_new <= m:                      # rebuild from the run ending there
-                    _coarse_grid(w, m, rr, max(q_new - 1, 0), off, cols, gamma, goff, verts,
-                                 core2, rc4, mean[w], gsp, gch, lsp, lch, rsp, rch)
+                    _coarse_grid(w, m, rr, max(q_new - 1, 0), off, cols, gamma, goff, tail,
+                                 toff, verts, core2, rc4, mean[w], gsp, gch, lsp, lch, rsp, rch)
                     last_m[w] = m
                     last[w, :m + 1] = rr[:m + 1]
                 for q in range(m + 1):
@@ -403,7 +449,8 @@ def far_wake_velocity(targets: np.ndarray, groups: np.ndarray, pack: FarWake, *,
     acc = [np.empty(_BLOCK, dtype=dt) for _ in range(3)]
     consts = np.array([1.0 / (4.0 * np.pi), core, 0.0], dtype=dt)
     _far_wake_kernel(targets, order.astype(np.int64), group_off, origin, pack.verts, vloc,
-                     pack.off, pack.rows, pack.cols, pack.gamma, pack.goff, pack.row_lo,
+                     pack.off, pack.rows, pack.cols, pack.gamma, pack.goff, pack.tail,
+                     pack.toff, pack.row_lo,
                      pack.row_hi, pack.row_len, pack.row_off, float(opening), MAX_MERGE,
                      float(core), float(rc) ** 4, R, *grids, tp, *acc, consts, out)
     return out

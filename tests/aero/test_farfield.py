@@ -143,3 +143,31 @@ def test_uvlm_far_wake_options_against_the_exact_solve():
         fe, _ = exact.station_loads(name)
         ff, _ = fast.station_loads(name)
         assert 0.0 < np.abs(ff - fe).max() <= 1e-4 * np.abs(fe).max()
+
+
+def test_lattice_packing_with_the_far_wake_equals_the_grid_kernels():
+    """:func:`pack_lattice` (bound rings and each wake's first row, its trailing side left to
+    the far wake) plus :func:`pack_far_wake` at θ = 0 in double precision equal the
+    established split, the extended grid (:func:`gustenv.aero.nearfield.pack_extended`)
+    plus the "far" packing, to round-off at the collocation and force points of a wing and
+    tail after 6 steps (a wake with a shed history); with no wake rows yet (an impulsive
+    start), the bound rings alone, closed at the trailing edge."""
+    from gustenv.aero.farfield import pack_lattice
+    from gustenv.aero.nearfield import pack_extended
+    lat = Lattice([rectangular_wing(8.0, 1.0, 4, 8),
+                   rectangular_wing(3.0, 0.5, 2, 4, name="tail", x0=4.0, z0=0.5)])
+    s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.1]), wake_rows=24)
+    res = s.initialise(mode="impulsive")
+    g = lat.geometry
+    targets = np.ascontiguousarray(g.targets)
+    for step in range(7):
+        if step:
+            res = s.step()
+        gam = res.gamma
+        ref = velocity_from_grids(targets, pack_extended(g, s.wakes, gam), 1e-6)
+        ref = velocity_from_grids(targets, wake_grids(s.wakes, "far"), 1e-6, out=ref)
+        v = far_wake_velocity(targets, g.target_surface,
+                              pack_lattice(g.rings, gam, s.wakes, g.offsets), core=1e-6)
+        v = far_wake_velocity(targets, g.target_surface, pack_far_wake(s.wakes), core=1e-6,
+                              out=v)
+        np.testing.assert_allclose(v, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
