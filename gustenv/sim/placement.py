@@ -8,6 +8,13 @@ with p_n the node position, R_n its rotation (reference triad -> current), d0 th
 chord direction (LE -> TE), a the elastic-axis chord fraction and c the chord. Vertex
 velocities follow rigidly from the node: v_i = v_n + omega_n x (r_i - p_n). Control surfaces
 are then deflected about their (deformed) hinge lines by :func:`gustenv.aero.control.deflect_grids`.
+
+Surfaces that share a beam node with the same chord line (the tailplane halves at the fin's
+tip, the wings at the centre) share that station's vertices: after the deflections, vertices
+placed alike and moved by the same control input (or by none) are made equal again. Each half's flap turns about its own hinge line, and on a bent tailplane the
+two hinge lines are not exactly collinear, so the deflected root vertices would part by
+~1e-6 m — and two bound segments a micrometre apart, just outside the hard vortex core,
+induce 1e5 m/s on each other's midpoints.
 Everything is in the frame of the given positions (G in flight, A in trim).
 """
 
@@ -36,6 +43,7 @@ class _Plan:
     vertex_offset: np.ndarray      # (V, 1) signed distance from the beam along the chord [m]
     slices: tuple                  # per surface: (name, slice into V, (M+1, N+1, 3))
     layout: tuple                  # per surface: (name, (M+1, N+1)), for Lattice.from_stacked
+    shared: np.ndarray             # (2, k) vertex pairs (copy, first) on a shared station
 
 
 _PLANS: "weakref.WeakKeyDictionary" = weakref.WeakKeyDictionary()
@@ -56,11 +64,45 @@ def _plan(model) -> _Plan:
             nv = (s.m + 1) * ns
             slices.append((s.name, slice(v0, v0 + nv), (s.m + 1, ns, 3)))
             s0, v0 = s0 + ns, v0 + nv
-        plan = _Plan(np.concatenate(nodes), np.concatenate(dirs), np.concatenate(vst),
-                     np.concatenate(off)[:, None], tuple(slices),
-                     tuple((name, shape[:2]) for name, _, shape in slices))
+        nodes, dirs, vst, off = (np.concatenate(x) for x in (nodes, dirs, vst, off))
+        plan = _Plan(nodes, dirs, vst, off[:, None], tuple(slices),
+                     tuple((name, shape[:2]) for name, _, shape in slices),
+                     _shared_vertices(nodes, dirs, vst, off, _vertex_controls(model)))
         _PLANS[model] = plan
     return plan
+
+
+def _vertex_controls(model) -> list:
+    """The control input moving each vertex ("" for none), in the plan's vertex order."""
+    out = []
+    for s in model.surfaces:
+        names = np.full((s.m + 1, s.nodes.size), "", dtype=object)
+        for name, flap in model.controls:
+            if flap.surface != s.name:
+                continue
+            c0, c1 = (0, s.nodes.size - 1) if flap.columns is None else flap.columns
+            r0 = 0 if flap.all_moving else flap.hinge_row + 1
+            names[r0:, c0:c1 + 1] = name
+        out.extend(names.ravel().tolist())
+    return out
+
+
+def _shared_vertices(station_nodes, chord_dirs, vertex_station, vertex_offset,
+                     controls) -> np.ndarray:
+    """(2, k) pairs (copy, first) of vertices placed identically — same node, chord
+    direction and chord offset (to 1e-12) — on different stations and moved by the same
+    control input ``controls[v]`` (or by none)."""
+    first = {}
+    pairs = []
+    dirs = np.round(chord_dirs, 12) + 0.0          # + 0.0: -0.0 and 0.0 alike
+    offs = np.round(vertex_offset, 12) + 0.0
+    for v, s in enumerate(vertex_station):
+        key = (int(station_nodes[s]), *dirs[s].tolist(), float(offs[v]), controls[v])
+        if key in first:
+            pairs.append((v, first[key]))
+        else:
+            first[key] = v
+    return np.array(pairs, dtype=np.int64).reshape(-1, 2).T.copy()
 
 
 def place_lattice(model, pos, rotmats, vel=None, omega=None,
@@ -84,6 +126,9 @@ def place_lattice(model, pos, rotmats, vel=None, omega=None,
     if deflections:
         deflect_grids(_views(plan, verts, vels), [flap for _, flap in model.controls],
                       _uvlm_deflections(model, deflections))
+        copy, first = plan.shared
+        verts[copy] = verts[first]
+        vels[copy] = vels[first]
     return Lattice.from_stacked(plan.layout, verts, vels)
 
 

@@ -68,3 +68,33 @@ def test_positive_deflection_convention(model, name, surface, axis, sign):
 def test_unknown_control(model):
     with pytest.raises(ValueError, match="unknown control"):
         place_lattice(model, model.beam.nodes, identity(model), deflections={"flaperon": 0.1})
+
+
+def test_shared_stations_stay_shared_under_deflection(model):
+    """The tailplane halves meet at the fin's tip node, the wings at the centre node. With
+    the tailplane bent (each half's nodes rotated about its own, different axis) and the
+    elevator and rudder deflected, each half's elevator turns about its own hinge line, so
+    the root vertices would part by round-off-to-micrometre amounts; two bound segments a
+    micrometre apart, just outside the 1e-6 m vortex core, induce ~1e5 m/s on each other.
+    The placement makes vertices placed alike and moved by the same control equal again:
+    the halves' root columns coincide exactly, and the fin's tip shares only its leading
+    edge with them (the rudder moves the fin's trailing edge, the elevator the tails')."""
+    rot = identity(model)
+    names = [s.name for s in model.surfaces]
+    for name, axis in (("right_tail", [1.0, 0.2, 0.3]), ("left_tail", [1.0, -0.3, 0.1])):
+        s = model.surfaces[names.index(name)]
+        a = np.array(axis) / np.linalg.norm(axis)
+        for k, n in enumerate(s.nodes[1:], start=1):
+            ang = 0.02 * k
+            q = np.r_[np.cos(ang / 2), np.sin(ang / 2) * a]
+            rot[n] = rotmat(q)
+    lat = place_lattice(model, model.beam.nodes, rot,
+                        deflections={"elevator": 0.1, "rudder": 0.05})
+    rt = lat.surface("right_tail").vertices
+    lt = lat.surface("left_tail").vertices
+    fin = lat.surface("fin").vertices
+    np.testing.assert_array_equal(lt[:, 0], rt[:, 0])
+    np.testing.assert_array_equal(fin[0, -1], rt[0, 0])
+    assert np.linalg.norm(fin[-1, -1] - rt[-1, 0]) > 1e-3
+    rw, lw = lat.surface("right_wing").vertices, lat.surface("left_wing").vertices
+    np.testing.assert_array_equal(rw[:, 0], lw[:, 0])
