@@ -166,7 +166,7 @@ class BoundSystem:
 
     def __init__(self, core: float, reuse_tol: float | None = 0.0, rc: float = 0.0,
                  refine: int = 6, velocity_tol: float | None = None,
-                 normal_tol: float | None = None):
+                 normal_tol: float | None = None, increment_tol: float | None = None):
         if reuse_tol is not None and not float(reuse_tol) >= 0.0:
             raise ValueError(f"aic_reuse_tol must be >= 0 [m] or None; got {reuse_tol!r}")
         if int(refine) != refine or refine < 0:
@@ -193,6 +193,12 @@ class BoundSystem:
         self._bvel = None            # (nb, 3 * nf) velocity matrix, in _vel_ref's frame
         self._last_aic = None        # (ring vertices, AIC) of the last unsteady assembly
         self.assemblies = 0
+        if increment_tol is not None and not float(increment_tol) >= 0.0:
+            raise ValueError(f"velocity_reuse_tol must be >= 0 [m] or None; got "
+                             f"{increment_tol!r}")
+        self.increment_tol = None if increment_tol is None else float(increment_tol)
+        self._inc_ref: RigidReference | None = None     # geometry of the increment matrix
+        self._inc = None
 
     def _assemble(self, lattice: Lattice, strip):
         g = lattice.geometry
@@ -334,6 +340,37 @@ class BoundSystem:
         if strip is None and self._bvel is not None:    # built with the factorisation
             return gamma, (self._bvel, np.eye(3))
         return gamma, None
+
+    # -- for a refined solve (UVLM ``bound_solver="refined"``): the cached LU whatever the
+    #    lattice it was factored for, corrected by the caller against the current lattice's
+    #    normal-wash, and a velocity matrix that only carries increments of Γ
+    def cached_lu(self, lattice: Lattice):
+        """The LU of the last factorisation (of any earlier lattice of this size), or a
+        factorisation of ``lattice`` when there is none. The AIC is invariant under rigid
+        motion and changes by ~1e-5 relative as the HALE bends in turbulence, so one
+        refinement step against the exact normal-wash makes it exact to ~1e-10."""
+        if self._lu is None or self._lu[0].shape[0] != lattice.n_panels:
+            return self.refactor(lattice)
+        return self._lu
+
+    def refactor(self, lattice: Lattice):
+        """Assemble and factor the AIC of ``lattice`` (it becomes the cached LU)."""
+        return self._factor(self._assemble(lattice, None), lattice, None)
+
+    def increment_matrix(self, lattice: Lattice):
+        """(bvel, rot): a bound velocity matrix at the force points (:meth:`_velocity_matrix`
+        layout) kept while ``lattice`` is within ``increment_tol`` [m] of a rigid motion of
+        the geometry it was built for, and the rotation to the current frame; rebuilt here
+        otherwise. It multiplies only changes of Γ within a time step (a refinement's
+        correction, an FSI sub-iteration's update), so its error enters scaled by them."""
+        verts = lattice.geometry.ring_verts.T
+        if self._inc is not None and self.increment_tol is not None:
+            rot = self._inc_ref.match(verts, self.increment_tol)
+            if rot is not None:
+                return self._inc, rot
+        self.velocity_matrices += 1
+        self._inc, self._inc_ref = self._velocity_matrix(lattice), RigidReference(verts)
+        return self._inc, np.eye(3)
 
     def _raise_crossing(self, lattice: Lattice, t: int):
         g = lattice.geometry

@@ -20,7 +20,7 @@ import numpy as np
 from gustenv.aero.background import Background, PointBlock
 from gustenv.aero.circulation import (BoundSystem, segment_gamma, velocity_from_segments,
                                       wake_strip_segments)
-from gustenv.aero.farfield import PRECISIONS, far_wake_velocity, pack_far_wake
+from gustenv.aero.farfield import PRECISIONS, far_wake_velocity, pack_far_wake, pack_lattice
 from gustenv.aero.forces import AeroResult, compute_loads
 from gustenv.aero import _kernels
 from gustenv.aero.lattice import Lattice
@@ -31,6 +31,12 @@ __all__ = ["UVLM"]
 
 #: Length of the "horseshoe" wake relative to the lattice extent (closing vortex this far).
 HORSESHOE_FACTOR = 1e6
+
+#: Bound solvers of an unsteady solve (see :class:`UVLM`).
+BOUND_SOLVERS = ("direct", "refined")
+
+#: Refinement passes of a "refined" first solve before the AIC is factored afresh.
+REFINE_PASSES = 3
 
 
 def _positive(name, value):
@@ -123,6 +129,28 @@ class UVLM:
         For a deformed lattice, at most this many steps of iterative refinement with the
         last LU before factoring afresh; the result equals the direct solve to round-off
         (see :class:`~gustenv.aero.circulation.BoundSystem`). 0: factor every new geometry.
+    bound_solver : {"direct", "refined"}
+        How an unsteady solve finds Γ and the bound velocity at the force points.
+        "direct" (default): an LU and a bound velocity matrix of the current lattice, reused
+        as ``aic_reuse_tol``, ``aic_normal_tol`` and ``velocity_reuse_tol`` allow.
+        "refined": the step's first solve takes Γ₀ from the cached LU, whatever lattice it
+        was factored for, then evaluates the bound rings (Γ₀) and the first wake row at all
+        targets in one pass of the far-wake kernel (``far_wake_opening``,
+        ``far_wake_precision``) — the exact normal-wash at the collocation points and the
+        bound velocity at the force points — and corrects Γ by iterative refinement,
+        ``Γ += LU⁻¹ (b − A Γ)``, until the correction is within ``refine_tol`` of max |Γ|
+        (at most :data:`REFINE_PASSES` passes, else the AIC is factored afresh). The AIC
+        changes little as a lattice bends (on the HALE in turbulence an LU 80 steps old is
+        within 2e-5 of the current solution, one pass within 3e-10; deflected controls
+        within 2e-3 and 4e-5), so factorisations become rare. Later solves of the step,
+        while no target moved more than ``near_wake_reuse_tol`` from the first, are
+        increments on it: ``ΔΓ = LU⁻¹ Δb``, and the bound velocity change is a velocity
+        matrix times ΔΓ, the matrix kept within ``velocity_reuse_tol`` of a rigid motion of
+        the lattice it was built for (it only ever multiplies changes of Γ). The
+        ``aic_*`` options do not apply.
+    refine_tol : float
+        Relative size of the last refinement correction accepted by a "refined" solve
+        (default 1e-4).
     """
 
     def __init__(self, lattice: Lattice, dt: float, *, rho: float = 1.225, background=None,
@@ -133,7 +161,8 @@ class UVLM:
                  near_wake_reuse_tol: float | None = None,
                  wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
                  far_wake_opening: float = 0.0, far_wake_precision: str = "double",
-                 lu_refinement: int = 6):
+                 lu_refinement: int = 6, bound_solver: str = "direct",
+                 refine_tol: float = 1e-4):
         if not isinstance(lattice, Lattice):
             raise ValueError(f"lattice must be a gustenv.aero.Lattice; got {type(lattice)!r}")
         self.lattice = lattice
@@ -149,8 +178,19 @@ class UVLM:
         self.background = Background(background)
         self.wake_rows = wake_rows
         self.wakes = [Wake(s.name, s.n, wake_rows) for s in lattice.surfaces]
-        self.system = BoundSystem(self.core, aic_reuse_tol, self.rc, lu_refinement,
-                                  velocity_tol=velocity_reuse_tol, normal_tol=aic_normal_tol)
+        if bound_solver not in BOUND_SOLVERS:
+            raise ValueError(f"bound_solver must be one of {BOUND_SOLVERS}; got "
+                             f"{bound_solver!r}")
+        self.refined = bound_solver == "refined"
+        if self.refined:
+            self.refine_tol = _positive("refine_tol", refine_tol)
+            self.system = BoundSystem(self.core, None, self.rc, 0,
+                                      increment_tol=velocity_reuse_tol)
+        else:
+            self.system = BoundSystem(self.core, aic_reuse_tol, self.rc, lu_refinement,
+                                      velocity_tol=velocity_reuse_tol,
+                                      normal_tol=aic_normal_tol)
+        self._anchor = None          # a refined step's first solve (see _solve_refined)
         self.t = None
         self.result: AeroResult | None = None
         self._hist: list = []        # Γ of previous accepted steps, newest first
@@ -223,6 +263,8 @@ class UVLM:
         return out
 
     def _solve(self, lattice, t, strip, wake_segs, gamma_dot_fn):
+        if self.refined and wake_segs is None:
+            return self._solve_refined(lattice, t, gamma_dot_fn)
         g = lattice.geometry
         nc = g.colloc.shape[0]
         mids = g.force_points
@@ -275,6 +317,77 @@ class UVLM:
         v_all[g.force_seg] = v_mid
         gdot = gamma_dot_fn(gamma)
         return compute_loads(lattice, t, gamma, gdot, v_all, self.rho)
+
+    def _solve_refined(self, lattice, t, gamma_dot_fn):
+        """An unsteady solve with ``bound_solver="refined"`` (see :class:`UVLM`)."""
+        g = lattice.geometry
+        nc = g.colloc.shape[0]
+        vb = self.background.sample_stacked(g.targets, self._blocks(lattice), t)
+        v_far = self._far_wake_velocity(g.targets, g.target_surface)
+        sysm = self.system
+        a = self._anchor
+        if (a is not None and a[0] == self._step_id and self.near_reuse_tol is not None
+                and a[1].shape == g.targets.shape
+                and np.max(np.abs(g.targets - a[1])) <= self.near_reuse_tol):
+            _, _, gamma0, rhs0, v_near_c, v_bound0 = a       # an increment on the first solve
+            rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel + v_far[:nc] + v_near_c,
+                             g.normals)
+            dg = sysm.solve(sysm.cached_lu(lattice), rhs - rhs0)
+            gamma = gamma0 + dg
+            v_bound = v_bound0 + self._increment(lattice, dg)
+        else:
+            v_near_c = velocity_from_grids(g.colloc, pack_near(g, self.wakes), self.core,
+                                           rc=self.rc)
+            rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel + v_far[:nc] + v_near_c,
+                             g.normals)
+            gamma, v_bound = self._refine(lattice, rhs, v_near_c)
+            self._anchor = (self._step_id, g.targets.copy(), gamma, rhs, v_near_c, v_bound)
+        if not np.isfinite(gamma).all():
+            i = int(np.argmax(~np.isfinite(gamma)))
+            raise ValueError(f"non-finite circulation at {lattice.locate_panel(i)}")
+        v_all = np.zeros((g.seg_a.shape[0], 3))
+        v_all[g.force_seg] = vb[nc:] - g.force_vel + v_far[nc:] + v_bound
+        return compute_loads(lattice, t, gamma, gamma_dot_fn(gamma), v_all, self.rho)
+
+    def _bound_pass(self, lattice, gamma, targets, surf):
+        """Velocity (n, 3) of the bound rings (``gamma``) and the first wake row at
+        ``targets`` lying on surfaces ``surf``, one pass of the far-wake kernel."""
+        g = lattice.geometry
+        return far_wake_velocity(targets, surf, pack_lattice(g.rings, gamma, self.wakes,
+                                                             g.offsets),
+                                 core=self.core, rc=self.rc, opening=self.far_opening,
+                                 precision="double")
+
+    def _refine(self, lattice, rhs, v_near_c):
+        """Γ solving A Γ = rhs for ``lattice`` from the cached LU by iterative refinement
+        against the exact normal-wash, and the bound (+ first wake row) velocity at the
+        force points for it."""
+        g = lattice.geometry
+        nc = g.colloc.shape[0]
+        sysm = self.system
+        lu = sysm.cached_lu(lattice)
+        gamma = sysm.solve(lu, rhs)
+        u = self._bound_pass(lattice, gamma, g.targets, g.target_surface)
+        u_c, v_bound = u[:nc], u[nc:]
+        moved = np.zeros_like(gamma)         # Γ's change since v_bound was evaluated
+        for k in range(REFINE_PASSES + 1):
+            res = rhs - np.einsum("ij,ij->i", u_c - v_near_c, g.normals)
+            if k == REFINE_PASSES:           # not converging: factor this lattice's AIC
+                gamma = sysm.solve(sysm.refactor(lattice), rhs)
+                return gamma, self._bound_pass(lattice, gamma, g.force_points,
+                                               g.target_surface[nc:])
+            dg = sysm.solve(lu, res)
+            gamma = gamma + dg
+            moved += dg
+            if np.abs(dg).max() <= self.refine_tol * np.abs(gamma).max():
+                break
+            u_c = self._bound_pass(lattice, gamma, g.colloc, g.target_surface[:nc])
+        return gamma, v_bound + self._increment(lattice, moved)
+
+    def _increment(self, lattice, dg):
+        """Bound velocity (nf, 3) at the force points of a change ``dg`` of Γ."""
+        bvel, rot = self.system.increment_matrix(lattice)
+        return (dg @ bvel).reshape(3, -1).T @ rot.T
 
     def _near_wake_velocity(self, g):
         """Velocity (nt, 3) of the first wake row at all solve targets of geometry ``g``,

@@ -1,0 +1,104 @@
+"""Accuracy and cost of the coupled step's UVLM approximations against exact solves.
+
+Run: ``python benchmarks/bench_uvlm_accuracy.py [--steps 40] [--random-steps 60]
+[--options '{"far_wake_opening": 0.5}']`` (about a minute).
+
+Flies the flexible HALE through regular-case von Kármán turbulence twice per condition —
+with exact UVLM solves (``UVLM_EXACT``) and with ``UVLM_DEFAULTS`` updated by ``--options``
+— open loop and under random elevator/aileron commands (±0.05 rad, a new draw every step),
+and prints a markdown table: the largest difference of the wing-root moments from the exact
+run [N m] against their range, the wall time per step (median) and per UVLM solve (mean),
+FSI iterations and AIC factorisations. Timing is secondary here (one run, no repeats); the
+speed figures come from ``bench_sim.py``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _common import machine, single_core, table  # noqa: E402
+
+single_core()
+
+import numpy as np  # noqa: E402
+
+
+def fly(model, tr, opts, steps, random_commands, seed=3):
+    """Root moments (steps, 2, 3), wall times per step, UVLM solve times, FSI counts and
+    factorisations of one flight."""
+    from gustenv.sim import Simulation
+    from gustenv.wind import von_karman
+    sim = Simulation(model, wind=von_karman("regular", seed=1), trim_result=tr,
+                     uvlm_options=opts)
+    rng = np.random.default_rng(seed)
+    base = dict(sim.controls)
+    solve = sim.uvlm.solve
+    solve_times = []
+
+    def timed(*a, **k):
+        t0 = time.perf_counter()
+        try:
+            return solve(*a, **k)
+        finally:
+            solve_times.append(time.perf_counter() - t0)
+
+    sim.uvlm.solve = timed
+    sim.step()                                   # warm-up (numba cache load)
+    solve_times.clear()
+    f0 = sim.uvlm.system.factorisations
+    loads, walls = [], []
+    for _ in range(steps):
+        cmd = None
+        if random_commands:
+            cmd = {k: base[k] + rng.uniform(-0.05, 0.05) for k in base}
+        t0 = time.perf_counter()
+        r = sim.step(cmd)
+        walls.append(time.perf_counter() - t0)
+        loads.append(r.root_loads)
+    return (np.array(loads), walls, solve_times, np.array(sim.fsi_history[-steps:]),
+            sim.uvlm.system.factorisations - f0)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--steps", type=int, default=40)
+    ap.add_argument("--random-steps", type=int, default=60)
+    ap.add_argument("--options", default="{}", help="JSON dict updating UVLM_DEFAULTS")
+    args = ap.parse_args()
+    from gustenv.sim import build_model, trim
+    from gustenv.sim.simulation import UVLM_DEFAULTS, UVLM_EXACT
+    model = build_model("flexible")
+    tr = trim(model)
+    opts = {**UVLM_DEFAULTS, **json.loads(args.options)}
+    rows = []
+    for label, steps, rnd in (("open loop", args.steps, False),
+                              ("random commands", args.random_steps, True)):
+        if steps <= 0:
+            continue
+        exact = fly(model, tr, UVLM_EXACT, steps, rnd)
+        approx = fly(model, tr, opts, steps, rnd)
+        err = np.abs(approx[0] - exact[0]).max()
+        span = np.ptp(exact[0], axis=0)
+        for name, run in (("exact", exact), ("options", approx)):
+            rows.append([
+                label, name,
+                f"{err:.3f}" if name == "options" else "—",
+                f"{span[:, 2].max():.0f} / {span[:, 1].max():.0f}",
+                f"{statistics.median(run[1]) * 1e3:.1f}",
+                f"{np.mean(run[2]) * 1e3:.2f}",
+                f"{run[3].mean():.2f}", f"{run[4]}"])
+    print(f"Machine: {machine()} (one thread); flexible HALE, regular von Karman; "
+          f"options {json.dumps(opts)}\n")
+    print(table(rows, ["condition", "run", "max |d root moment| [N m]",
+                       "range IP / OOP [N m]", "ms / step (median)", "ms / UVLM solve (mean)",
+                       "FSI its", "factorisations"]))
+
+
+if __name__ == "__main__":
+    main()
