@@ -1,5 +1,5 @@
-"""Numba kernels of the solver's per-solve glue: the rigid fit of the AIC reuse and the force
-points of a lattice.
+"""Numba kernels of the solver's per-solve glue: the rigid fit of the AIC and velocity-matrix
+reuse, the force points of a lattice, packings and displacement checks.
 
 Flat float64 arrays in, one call per solve or lattice (the arithmetic NumPy would spread over
 a dozen small temporaries and LAPACK wrappers). The NumPy versions they replace are kept in
@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["kabsch_rotation", "force_points", "gather_grids"]
+__all__ = ["kabsch_rotation", "rigid_fit", "force_points", "gather_grids", "max_displacement",
+           "moved_points"]
 
 _OPTS = dict(cache=True, fastmath=False, error_model="numpy")
 
@@ -27,6 +28,51 @@ def kabsch_rotation(h):
         for i in range(3):
             v[i, 2] = -v[i, 2]
     return v @ u.T
+
+
+@njit(**_OPTS)
+def rigid_fit(verts, probe, probe_d, ref, ref_r, tol):
+    """(err, R): the best rigid motion of the centred reference vertices ``ref`` (n, 3) onto
+    ``verts`` (n, 3) [m] — rotation R (Kabsch) — and its largest coordinate error [m]; err
+    = inf without a fit when a necessary condition fails first: a distance between the
+    ``probe`` vertices (their reference distances ``probe_d``) or from the centroid (``ref_r``)
+    changed by more than ``tol``."""
+    n = verts.shape[0]
+    k = probe.shape[0]
+    rot = np.eye(3)
+    for a in range(k):
+        for b in range(k):
+            d = 0.0
+            for x in range(3):
+                e = verts[probe[a], x] - verts[probe[b], x]
+                d += e * e
+            if abs(np.sqrt(d) - probe_d[a, b]) > tol:
+                return np.inf, rot
+    c = np.zeros(3)
+    for i in range(n):
+        for x in range(3):
+            c[x] += verts[i, x]
+    for x in range(3):
+        c[x] /= n
+    h = np.zeros((3, 3))
+    for i in range(n):
+        r2 = 0.0
+        for x in range(3):
+            e = verts[i, x] - c[x]
+            r2 += e * e
+        if abs(np.sqrt(r2) - ref_r[i]) > tol:
+            return np.inf, rot
+        for p in range(3):
+            for q in range(3):
+                h[p, q] += ref[i, p] * (verts[i, q] - c[q])
+    rot = kabsch_rotation(h)
+    err = 0.0
+    for i in range(n):
+        for p in range(3):
+            e = (rot[p, 0] * ref[i, 0] + rot[p, 1] * ref[i, 1] + rot[p, 2] * ref[i, 2]
+                 - (verts[i, p] - c[p]))
+            err = max(err, abs(e))
+    return err, rot
 
 
 @njit(**_OPTS)
@@ -59,3 +105,30 @@ def gather_grids(ring_verts, wake_row1, gamma_ext, v_idx, span_p, span_m, chord_
             verts[c, v] = ring_verts[c, i] if i < nvb else wake_row1[i - nvb, c]
         g_span[v] = gamma_ext[span_p[v]] - gamma_ext[span_m[v]]
         g_chord[v] = gamma_ext[chord_p[v]] - gamma_ext[chord_m[v]]
+
+
+@njit(**_OPTS)
+def max_displacement(a, b):
+    """Largest |a − b| over all coordinates of two (n, 3) point sets [m]."""
+    d = 0.0
+    for i in range(a.shape[0]):
+        for c in range(3):
+            d = max(d, abs(a[i, c] - b[i, c]))
+    return d
+
+
+@njit(**_OPTS)
+def moved_points(a, b, tol):
+    """Indices of the points of ``a`` (n, 3) that moved by more than ``tol`` [m] (in any
+    coordinate) from ``b``."""
+    out = np.empty(a.shape[0], dtype=np.int64)
+    k = 0
+    for i in range(a.shape[0]):
+        d = 0.0
+        for c in range(3):
+            d = max(d, abs(a[i, c] - b[i, c]))
+        if d > tol:
+            out[k] = i
+            k += 1
+    return out[:k]
+

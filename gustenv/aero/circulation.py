@@ -95,13 +95,9 @@ class RigidReference:
         tol = max(tol, 1e-12 * self.extent)
         # necessary conditions first (a rigid motion keeps the distances between a few
         # spread-out vertices, then every distance from the centroid), then the fit
-        y, h = _kernels.rigid_precheck(np.ascontiguousarray(verts), self.probe, self.probe_d,
-                                       self.verts, self.radii, 2.0 * tol)
-        if y is None:
-            return None
-        rot = _fastpath.kabsch_rotation(h)
-        err = _kernels.max_fit_error(self.verts, rot, y)
-        if err > tol:
+        err, rot = _fastpath.rigid_fit(verts, self.probe, self.probe_d, self.verts,
+                                       self.radii, 2.0 * tol)
+        if not err <= tol:
             return None
         if normal_tol is not None and self.normals is not None:
             turned = np.einsum("ij,ij->i", normals, self.normals @ rot.T)
@@ -362,14 +358,16 @@ class BoundSystem:
         layout) kept while ``lattice`` is within ``increment_tol`` [m] of a rigid motion of
         the geometry it was built for, and the rotation to the current frame; rebuilt here
         otherwise. It multiplies only changes of Γ within a time step (a refinement's
-        correction, an FSI sub-iteration's update), so its error enters scaled by them."""
+        correction, an FSI sub-iteration's update), so its error enters scaled by them —
+        and it is kept in float32 (half the memory traffic of the product)."""
         verts = lattice.geometry.ring_verts.T
         if self._inc is not None and self.increment_tol is not None:
             rot = self._inc_ref.match(verts, self.increment_tol)
             if rot is not None:
                 return self._inc, rot
         self.velocity_matrices += 1
-        self._inc, self._inc_ref = self._velocity_matrix(lattice), RigidReference(verts)
+        self._inc = self._velocity_matrix(lattice).astype(np.float32)
+        self._inc_ref = RigidReference(verts)
         return self._inc, np.eye(3)
 
     def _raise_crossing(self, lattice: Lattice, t: int):

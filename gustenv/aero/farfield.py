@@ -106,20 +106,22 @@ def pack_far_wake(wakes) -> FarWake:
     return pack_ring_grids([w.vertices for w in live], [w.gamma for w in live])
 
 
-def pack_lattice(rings, gamma, wakes, offsets) -> FarWake:
+def pack_lattice(rings, gamma, wakes, offsets, first_wake_row: bool = True) -> FarWake:
     """The bound rings and each wake's first row as ring grids: per surface, its ring
     vertices ``rings[k]`` (M+1, N+1, 3) [m] with circulations ``gamma[offsets[k]:...]``
-    (M N,) behind an unevaluated zero row, then wake row 0 (when the wake has rows) whose
-    trailing side is left to the far wake (:func:`pack_far_wake`, which carries
-    ``Γ_1 − Γ_0`` there). Evaluated with the same kernel as the far wake, so that the bound
-    velocity at all solve targets costs one blocked (and optionally merged and float32)
-    pass."""
+    (M N,) behind an unevaluated zero row, then wake row 0 (when the wake has rows and
+    ``first_wake_row``) whose trailing side is left to the far wake (:func:`pack_far_wake`,
+    which carries ``Γ_1 − Γ_0`` there). Without the wake row the rings close on the
+    trailing-edge ring line (``−Γ_TE``; the near packing of
+    :func:`gustenv.aero.nearfield.pack_near` carries ``+Γ_wake,0`` there). Evaluated with
+    the same kernel as the far wake, so that the bound velocity at all solve targets costs
+    one blocked (and optionally merged and float32) pass."""
     verts, gams, tails = [], [], []
     for k, (R, w) in enumerate(zip(rings, wakes)):
         m, n = R.shape[0] - 1, R.shape[1] - 1
         gb = gamma[offsets[k]:offsets[k] + m * n].reshape(m, n)
         zero = np.zeros((1, n))
-        if w.rows > 0:
+        if w.rows > 0 and first_wake_row:
             verts.append(np.concatenate([R[:1], R, w.vertices[1:2]]))
             gams.append(np.concatenate([zero, gb, w.gamma[:1]]))
             tails.append(w.gamma[0])

@@ -18,11 +18,11 @@ from __future__ import annotations
 import numpy as np
 
 from gustenv.aero.background import Background, PointBlock
-from gustenv.aero.circulation import (BoundSystem, segment_gamma, velocity_from_segments,
-                                      wake_strip_segments)
+from gustenv.aero.circulation import (BoundSystem, RigidReference, segment_gamma,
+                                      velocity_from_segments, wake_strip_segments)
 from gustenv.aero.farfield import PRECISIONS, far_wake_velocity, pack_far_wake, pack_lattice
 from gustenv.aero.forces import AeroResult, compute_loads
-from gustenv.aero import _kernels
+from gustenv.aero import _fastpath, _kernels
 from gustenv.aero.lattice import Lattice
 from gustenv.aero.nearfield import pack_extended, pack_near
 from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
@@ -44,6 +44,24 @@ def _positive(name, value):
     if not np.isfinite(v) or v <= 0:
         raise ValueError(f"{name} must be finite and > 0; got {value!r}")
     return v
+
+
+class _Anchor:
+    """The first solve of a time step with ``bound_solver="refined"``: the step id, the ring
+    vertices (for the rigid fit of a later lattice), Γ and the right-hand side, the bound
+    velocity at the force points (G), and the velocity matrix for increments with the
+    rotation from its frame to this lattice's."""
+
+    __slots__ = ("step", "ref", "gamma", "rhs", "v_bound", "bvel", "rot")
+
+    def __init__(self, step, ref, gamma, rhs, v_bound, bvel, rot):
+        self.step, self.ref, self.gamma, self.rhs = step, ref, gamma, rhs
+        self.v_bound, self.bvel, self.rot = v_bound, bvel, rot
+
+    def increment(self, dg):
+        """Bound velocity (nf, 3) at the force points of a change ``dg`` (nb,) of Γ, in this
+        lattice's frame."""
+        return (dg.astype(self.bvel.dtype) @ self.bvel).reshape(3, -1).T @ self.rot.T
 
 
 class UVLM:
@@ -134,23 +152,29 @@ class UVLM:
         "direct" (default): an LU and a bound velocity matrix of the current lattice, reused
         as ``aic_reuse_tol``, ``aic_normal_tol`` and ``velocity_reuse_tol`` allow.
         "refined": the step's first solve takes Γ₀ from the cached LU, whatever lattice it
-        was factored for, then evaluates the bound rings (Γ₀) and the first wake row at all
-        targets in one pass of the far-wake kernel (``far_wake_opening``,
-        ``far_wake_precision``) — the exact normal-wash at the collocation points and the
-        bound velocity at the force points — and corrects Γ by iterative refinement,
-        ``Γ += LU⁻¹ (b − A Γ)``, until the correction is within ``refine_tol`` of max |Γ|
-        (at most :data:`REFINE_PASSES` passes, else the AIC is factored afresh). The AIC
-        changes little as a lattice bends (on the HALE in turbulence an LU 80 steps old is
-        within 2e-5 of the current solution, one pass within 3e-10; deflected controls
-        within 2e-3 and 4e-5), so factorisations become rare. Later solves of the step,
-        while no target moved more than ``near_wake_reuse_tol`` from the first, are
-        increments on it: ``ΔΓ = LU⁻¹ Δb``, and the bound velocity change is a velocity
-        matrix times ΔΓ, the matrix kept within ``velocity_reuse_tol`` of a rigid motion of
-        the lattice it was built for (it only ever multiplies changes of Γ). The
-        ``aic_*`` options do not apply.
+        was factored for, then evaluates the bound rings (Γ₀) at all targets in one pass of
+        the far-wake kernel (rows merged at ``far_wake_opening``, double precision) — the
+        exact normal-wash at the collocation points and the bound velocity at the force
+        points — and corrects Γ by iterative refinement, ``Γ += LU⁻¹ (b − A Γ)``, until the
+        correction is within ``refine_tol`` of max |Γ| (at most :data:`REFINE_PASSES`
+        passes, else the AIC is factored afresh). The AIC changes little as a lattice bends
+        (on the HALE in turbulence an LU 80 steps old is within 2e-5 of the current
+        solution, one pass within 3e-10; under deflected controls 2e-3 and 4e-5), so
+        factorisations become rare. Later solves of the step whose lattice is within
+        ``anchor_tol`` of a rigid motion of the first one's are increments on it:
+        ``ΔΓ = LU⁻¹ Δb``, and the bound velocity is the first solve's, rotated, plus a
+        velocity matrix times ΔΓ (a float32 matrix kept within ``velocity_reuse_tol`` of a
+        rigid motion of the lattice it was built for: it only multiplies changes of Γ).
+        The first wake row (``near_wake_reuse_tol``) and the far wake (``wake_reuse_tol``)
+        are handled as with "direct"; the ``aic_*`` options do not apply.
     refine_tol : float
         Relative size of the last refinement correction accepted by a "refined" solve
         (default 1e-4).
+    anchor_tol : float or None
+        Largest rigid-fit residual [m] of a later solve's lattice from the step's first for
+        a "refined" increment (default 1 mm; None: every solve is a first solve). Within an
+        FSI step the HALE's lattice moves 0.3–1.9 mm from the first solve, of which all but
+        0.26–0.72 mm is rigid.
     """
 
     def __init__(self, lattice: Lattice, dt: float, *, rho: float = 1.225, background=None,
@@ -162,7 +186,7 @@ class UVLM:
                  wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
                  far_wake_opening: float = 0.0, far_wake_precision: str = "double",
                  lu_refinement: int = 6, bound_solver: str = "direct",
-                 refine_tol: float = 1e-4):
+                 refine_tol: float = 1e-4, anchor_tol: float | None = 1e-3):
         if not isinstance(lattice, Lattice):
             raise ValueError(f"lattice must be a gustenv.aero.Lattice; got {type(lattice)!r}")
         self.lattice = lattice
@@ -184,6 +208,9 @@ class UVLM:
         self.refined = bound_solver == "refined"
         if self.refined:
             self.refine_tol = _positive("refine_tol", refine_tol)
+            if anchor_tol is not None and not float(anchor_tol) >= 0.0:
+                raise ValueError(f"anchor_tol must be >= 0 [m] or None; got {anchor_tol!r}")
+            self.anchor_tol = None if anchor_tol is None else float(anchor_tol)
             self.system = BoundSystem(self.core, None, self.rc, 0,
                                       increment_tol=velocity_reuse_tol)
         else:
@@ -324,44 +351,46 @@ class UVLM:
         nc = g.colloc.shape[0]
         vb = self.background.sample_stacked(g.targets, self._blocks(lattice), t)
         v_far = self._far_wake_velocity(g.targets, g.target_surface)
+        if self.near_reuse_tol is None:
+            v_near = velocity_from_grids(np.ascontiguousarray(g.targets),
+                                         pack_near(g, self.wakes), self.core, rc=self.rc)
+        else:
+            v_near = self._near_wake_velocity(g)
+        rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel + v_far[:nc] + v_near[:nc],
+                         g.normals)
         sysm = self.system
         a = self._anchor
-        if (a is not None and a[0] == self._step_id and self.near_reuse_tol is not None
-                and a[1].shape == g.targets.shape
-                and np.max(np.abs(g.targets - a[1])) <= self.near_reuse_tol):
-            _, _, gamma0, rhs0, v_near_c, v_bound0 = a       # an increment on the first solve
-            rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel + v_far[:nc] + v_near_c,
-                             g.normals)
-            dg = sysm.solve(sysm.cached_lu(lattice), rhs - rhs0)
-            gamma = gamma0 + dg
-            v_bound = v_bound0 + self._increment(lattice, dg)
+        rot = None
+        if a is not None and a.step == self._step_id and self.anchor_tol is not None:
+            rot = a.ref.match(g.ring_verts.T, self.anchor_tol)
+        if rot is not None:                 # an increment on the step's first solve
+            dg = sysm.solve(sysm.cached_lu(lattice), rhs - a.rhs)
+            gamma = a.gamma + dg
+            v_bound = (a.v_bound + a.increment(dg)) @ rot.T
         else:
-            v_near_c = velocity_from_grids(g.colloc, pack_near(g, self.wakes), self.core,
-                                           rc=self.rc)
-            rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel + v_far[:nc] + v_near_c,
-                             g.normals)
-            gamma, v_bound = self._refine(lattice, rhs, v_near_c)
-            self._anchor = (self._step_id, g.targets.copy(), gamma, rhs, v_near_c, v_bound)
+            a = self._refine(lattice, rhs)
+            self._anchor = a
+            gamma, v_bound = a.gamma, a.v_bound
         if not np.isfinite(gamma).all():
             i = int(np.argmax(~np.isfinite(gamma)))
             raise ValueError(f"non-finite circulation at {lattice.locate_panel(i)}")
         v_all = np.zeros((g.seg_a.shape[0], 3))
-        v_all[g.force_seg] = vb[nc:] - g.force_vel + v_far[nc:] + v_bound
+        v_all[g.force_seg] = vb[nc:] - g.force_vel + v_far[nc:] + v_near[nc:] + v_bound
         return compute_loads(lattice, t, gamma, gamma_dot_fn(gamma), v_all, self.rho)
 
     def _bound_pass(self, lattice, gamma, targets, surf):
-        """Velocity (n, 3) of the bound rings (``gamma``) and the first wake row at
-        ``targets`` lying on surfaces ``surf``, one pass of the far-wake kernel."""
+        """Velocity (n, 3) of the bound rings alone (``gamma``, closed at the trailing-edge
+        ring line) at ``targets`` lying on surfaces ``surf``: one pass of the far-wake
+        kernel."""
         g = lattice.geometry
-        return far_wake_velocity(targets, surf, pack_lattice(g.rings, gamma, self.wakes,
-                                                             g.offsets),
-                                 core=self.core, rc=self.rc, opening=self.far_opening,
-                                 precision="double")
+        pack = pack_lattice(g.rings, gamma, self.wakes, g.offsets, first_wake_row=False)
+        return far_wake_velocity(targets, surf, pack, core=self.core, rc=self.rc,
+                                 opening=self.far_opening, precision="double")
 
-    def _refine(self, lattice, rhs, v_near_c):
-        """Γ solving A Γ = rhs for ``lattice`` from the cached LU by iterative refinement
-        against the exact normal-wash, and the bound (+ first wake row) velocity at the
-        force points for it."""
+    def _refine(self, lattice, rhs):
+        """The first solve of a step: Γ solving A Γ = rhs for ``lattice`` from the cached LU
+        by iterative refinement against the exact bound normal-wash, and the bound velocity
+        at the force points for it, as an :class:`_Anchor`."""
         g = lattice.geometry
         nc = g.colloc.shape[0]
         sysm = self.system
@@ -371,23 +400,23 @@ class UVLM:
         u_c, v_bound = u[:nc], u[nc:]
         moved = np.zeros_like(gamma)         # Γ's change since v_bound was evaluated
         for k in range(REFINE_PASSES + 1):
-            res = rhs - np.einsum("ij,ij->i", u_c - v_near_c, g.normals)
             if k == REFINE_PASSES:           # not converging: factor this lattice's AIC
                 gamma = sysm.solve(sysm.refactor(lattice), rhs)
-                return gamma, self._bound_pass(lattice, gamma, g.force_points,
-                                               g.target_surface[nc:])
-            dg = sysm.solve(lu, res)
+                v_bound = self._bound_pass(lattice, gamma, g.force_points,
+                                           g.target_surface[nc:])
+                moved[:] = 0.0
+                break
+            dg = sysm.solve(lu, rhs - np.einsum("ij,ij->i", u_c, g.normals))
             gamma = gamma + dg
             moved += dg
             if np.abs(dg).max() <= self.refine_tol * np.abs(gamma).max():
                 break
             u_c = self._bound_pass(lattice, gamma, g.colloc, g.target_surface[:nc])
-        return gamma, v_bound + self._increment(lattice, moved)
-
-    def _increment(self, lattice, dg):
-        """Bound velocity (nf, 3) at the force points of a change ``dg`` of Γ."""
-        bvel, rot = self.system.increment_matrix(lattice)
-        return (dg @ bvel).reshape(3, -1).T @ rot.T
+        bvel, rot = sysm.increment_matrix(lattice)
+        a = _Anchor(self._step_id, RigidReference(g.ring_verts.T), gamma, rhs, v_bound, bvel,
+                    rot)
+        a.v_bound = v_bound + a.increment(moved)
+        return a
 
     def _near_wake_velocity(self, g):
         """Velocity (nt, 3) of the first wake row at all solve targets of geometry ``g``,
@@ -395,7 +424,7 @@ class UVLM:
         ``near_wake_reuse_tol`` from where it was computed."""
         c = self._near
         if (c is not None and c[0] == self._step_id and c[1].shape == g.targets.shape
-                and np.max(np.abs(g.targets - c[1])) <= self.near_reuse_tol):
+                and _fastpath.max_displacement(g.targets, c[1]) <= self.near_reuse_tol):
             return c[2]
         v = velocity_from_grids(np.ascontiguousarray(g.targets), pack_near(g, self.wakes),
                                 self.core, rc=self.rc)
@@ -407,13 +436,13 @@ class UVLM:
         tol = self.wake_reuse_tol
         if tol is not None and c is not None and c[0] == self._step_id \
                 and c[1].shape == targets.shape:
-            d = targets - c[1]
             if c[3] is not None:
+                d = targets - c[1]
                 if np.max(np.abs(d)) <= tol:
                     return c[2] + np.einsum("tij,tj->ti", c[3], d)
             else:
                 # per target: reuse where it moved <= tol, recompute only the others
-                moved = np.flatnonzero(np.max(np.abs(d), axis=1) > tol)
+                moved = _fastpath.moved_points(targets, c[1], tol)
                 if moved.size == 0:
                     return c[2]
                 if moved.size < targets.shape[0]:

@@ -61,8 +61,8 @@ def test_first_solves_equal_direct_solves_to_round_off():
 def test_subiterations_are_first_order_increments():
     """Within a step, a lattice moved 0.4 mm at the tips from the first solve (an FSI
     sub-iteration) is solved as an increment: Γ and the loads within 1e-4 of the direct
-    solve, and exact again (1e-10) once it moves beyond ``near_wake_reuse_tol`` (a new first
-    solve)."""
+    solve, and exact again (1e-10) once it is beyond ``anchor_tol`` (1 mm) of a rigid motion
+    of the first (a new first solve)."""
     lat, exact = _solver()
     _, fast = _solver(bound_solver="refined", refine_tol=1e-12, near_wake_reuse_tol=1e-3,
                       velocity_reuse_tol=0.0)
@@ -77,7 +77,7 @@ def test_subiterations_are_first_order_increments():
     a, b = fast.solve(sub), exact.solve(sub)
     _close(a, b, 1e-4)
     assert np.abs(a.gamma - b.gamma).max() > 1e-12 * np.abs(b.gamma).max()  # an increment
-    far = _bent(lat, 0.0105)                   # 2 mm: beyond the tolerance
+    far = _bent(lat, 0.0115)                   # 6 mm at the tips: beyond the tolerance
     _close(fast.solve(far), exact.solve(far), 1e-10)
 
 
