@@ -8,7 +8,9 @@ with exact UVLM solves (``UVLM_EXACT``) and with ``UVLM_DEFAULTS`` updated by ``
 — open loop and under random elevator/aileron commands (±0.05 rad, a new draw every step),
 and prints a markdown table: the largest difference of the wing-root moments from the exact
 run [N m] against their range, the wall time per step (median) and per UVLM solve (mean),
-FSI iterations and AIC factorisations. Timing is secondary here (one run, no repeats); the
+FSI iterations and AIC factorisations. The scale of "small" is the FSI tolerance's own
+effect: the exact run at the default tolerance 1e-4 against one converged to 1e-6
+(``tolerance effect`` rows). Timing is secondary here (one run, no repeats); the
 speed figures come from ``bench_sim.py``.
 """
 
@@ -29,13 +31,13 @@ single_core()
 import numpy as np  # noqa: E402
 
 
-def fly(model, tr, opts, steps, random_commands, seed=3):
+def fly(model, tr, opts, steps, random_commands, seed=3, fsi_tol=1e-4):
     """Root moments (steps, 2, 3), wall times per step, UVLM solve times, FSI counts and
     factorisations of one flight."""
     from gustenv.sim import Simulation
     from gustenv.wind import von_karman
     sim = Simulation(model, wind=von_karman("regular", seed=1), trim_result=tr,
-                     uvlm_options=opts)
+                     uvlm_options=opts, fsi_tol=fsi_tol)
     rng = np.random.default_rng(seed)
     base = dict(sim.controls)
     solve = sim.uvlm.solve
@@ -82,13 +84,14 @@ def main():
         if steps <= 0:
             continue
         exact = fly(model, tr, UVLM_EXACT, steps, rnd)
+        converged = fly(model, tr, UVLM_EXACT, steps, rnd, fsi_tol=1e-6)
         approx = fly(model, tr, opts, steps, rnd)
-        err = np.abs(approx[0] - exact[0]).max()
         span = np.ptp(exact[0], axis=0)
-        for name, run in (("exact", exact), ("options", approx)):
+        for name, run, ref in (("exact, FSI 1e-6 (tolerance effect)", converged, exact),
+                               ("exact", exact, None), ("options", approx, exact)):
             rows.append([
                 label, name,
-                f"{err:.3f}" if name == "options" else "—",
+                "—" if ref is None else f"{np.abs(run[0] - ref[0]).max():.3f}",
                 f"{span[:, 2].max():.0f} / {span[:, 1].max():.0f}",
                 f"{statistics.median(run[1]) * 1e3:.1f}",
                 f"{np.mean(run[2]) * 1e3:.2f}",

@@ -170,6 +170,12 @@ class UVLM:
     refine_tol : float
         Relative size of the last refinement correction accepted by a "refined" solve
         (default 1e-4).
+    background_reuse_tol : float or None
+        Within a time step the background flow is sampled at one time, so at a solve target
+        it depends on the target's position only: with a tolerance [m], the step's first
+        sample is kept at the targets that moved at most this since (error ≤ tol × the
+        flow's gradient: 1 mm × 1 /s = 1e-3 m/s), the others are sampled afresh. None
+        (default): sampled at every solve.
     anchor_tol : float or None
         Largest rigid-fit residual [m] of a later solve's lattice from the step's first for
         a "refined" increment (default 1 mm; None: every solve is a first solve). Within an
@@ -186,7 +192,8 @@ class UVLM:
                  wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
                  far_wake_opening: float = 0.0, far_wake_precision: str = "double",
                  lu_refinement: int = 6, bound_solver: str = "direct",
-                 refine_tol: float = 1e-4, anchor_tol: float | None = 1e-3):
+                 refine_tol: float = 1e-4, anchor_tol: float | None = 1e-3,
+                 background_reuse_tol: float | None = None):
         if not isinstance(lattice, Lattice):
             raise ValueError(f"lattice must be a gustenv.aero.Lattice; got {type(lattice)!r}")
         self.lattice = lattice
@@ -218,6 +225,12 @@ class UVLM:
                                       velocity_tol=velocity_reuse_tol,
                                       normal_tol=aic_normal_tol)
         self._anchor = None          # a refined step's first solve (see _solve_refined)
+        if background_reuse_tol is not None and not float(background_reuse_tol) >= 0.0:
+            raise ValueError(f"background_reuse_tol must be >= 0 [m] or None; got "
+                             f"{background_reuse_tol!r}")
+        self.background_reuse_tol = (None if background_reuse_tol is None
+                                     else float(background_reuse_tol))
+        self._bg = None              # (step id, t, targets, background velocity) of this step
         self.t = None
         self.result: AeroResult | None = None
         self._hist: list = []        # Γ of previous accepted steps, newest first
@@ -295,7 +308,7 @@ class UVLM:
         g = lattice.geometry
         nc = g.colloc.shape[0]
         mids = g.force_points
-        vb = self.background.sample_stacked(g.targets, self._blocks(lattice), t)
+        vb = self._background_at(lattice, t)
         if wake_segs is None:
             # unsteady: far wake (fixed within the step) at collocation and force points,
             # first wake row at the collocation points; after the solve the bound rings and
@@ -349,7 +362,7 @@ class UVLM:
         """An unsteady solve with ``bound_solver="refined"`` (see :class:`UVLM`)."""
         g = lattice.geometry
         nc = g.colloc.shape[0]
-        vb = self.background.sample_stacked(g.targets, self._blocks(lattice), t)
+        vb = self._background_at(lattice, t)
         v_far = self._far_wake_velocity(g.targets, g.target_surface)
         if self.near_reuse_tol is None:
             v_near = velocity_from_grids(np.ascontiguousarray(g.targets),
@@ -417,6 +430,39 @@ class UVLM:
                     rot)
         a.v_bound = v_bound + a.increment(moved)
         return a
+
+    def _background_at(self, lattice, t):
+        """Background velocity (nt, 3) at the solve targets at time ``t``; within a time step
+        kept at the targets that moved at most ``background_reuse_tol`` since it was
+        sampled there (the others are sampled afresh)."""
+        g = lattice.geometry
+        tol = self.background_reuse_tol
+        c = self._bg
+        if (tol is not None and c is not None and c[0] == self._step_id and c[1] == t
+                and c[2].shape == g.targets.shape):
+            moved = _fastpath.moved_points(g.targets, c[2], tol)
+            if moved.size == 0:
+                return c[3]
+            if moved.size < g.targets.shape[0]:
+                pts = np.ascontiguousarray(g.targets[moved])
+                blocks = self._blocks(lattice)
+                names = [PointBlock(pts, lambda i: self._target_name(blocks, moved[i]))]
+                c[2][moved] = pts
+                c[3][moved] = self.background.sample_stacked(pts, names, t)
+                return c[3].copy()
+        vb = self.background.sample_stacked(g.targets, self._blocks(lattice), t)
+        if tol is not None:
+            self._bg = (self._step_id, t, g.targets.copy(), vb.copy())
+        return vb
+
+    @staticmethod
+    def _target_name(blocks, i):
+        """Describe solve target ``i`` of the stacked ``blocks``."""
+        for b in blocks:
+            if i < b.points.shape[0]:
+                return b.describe(i)
+            i -= b.points.shape[0]
+        raise IndexError(i)
 
     def _near_wake_velocity(self, g):
         """Velocity (nt, 3) of the first wake row at all solve targets of geometry ``g``,
