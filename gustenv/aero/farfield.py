@@ -297,17 +297,68 @@ def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, tail, toff, verts, core2,
 
 
 @njit(**_OPTS)
-def _far_wake_kernel(targets, order, group_off, origin, verts, vloc, off, rows, cols, gamma,
-                     goff, tail, toff, row_lo, row_hi, row_len, row_off, theta, fmax, core, rc4,
-                     R, gsp, gch, lsp, lch, rsp, rch, tp, ux, uy, uz, consts, out):
-    """Add the far wake's velocity at ``targets[order]`` to ``out``, in blocks of 16 targets
-    within each group ``order[group_off[g]:group_off[g + 1]]``.
+def _block_order(targets, groups):
+    """Targets sorted by group label, then within a group along its longest extent (stable):
+    returns ``order`` and ``group_off``, the start of each group in it (and the end)."""
+    nt = targets.shape[0]
+    labels = np.unique(groups)
+    order = np.empty(nt, dtype=np.int64)
+    group_off = np.empty(labels.shape[0] + 1, dtype=np.int64)
+    sel = np.empty(nt, dtype=np.int64)
+    key = np.empty(nt)
+    lo = np.empty(3)
+    hi = np.empty(3)
+    n0 = 0
+    for g in range(labels.shape[0]):
+        group_off[g] = n0
+        ns = 0
+        for t in range(nt):
+            if groups[t] == labels[g]:
+                sel[ns] = t
+                ns += 1
+        lo[:] = np.inf
+        hi[:] = -np.inf
+        for i in range(ns):
+            for c in range(3):
+                lo[c] = min(lo[c], targets[sel[i], c])
+                hi[c] = max(hi[c], targets[sel[i], c])
+        ax = 0
+        for c in range(1, 3):
+            if hi[c] - lo[c] > hi[ax] - lo[ax]:
+                ax = c
+        for i in range(ns):
+            key[i] = targets[sel[i], ax]
+        srt = np.argsort(key[:ns], kind="mergesort")
+        for i in range(ns):
+            order[n0 + i] = sel[srt[i]]
+        n0 += ns
+    group_off[labels.shape[0]] = n0
+    return order, group_off
 
-    The evaluation dtype is that of the scratch arrays: ``vloc`` (3, nv), the vertices
-    relative to ``origin``; R (nloc, 4, 16); the coarse grids' strengths, cut-offs
-    (core² l²) and smooth cores (rc⁴ l⁴) ``gsp, gch, lsp, lch, rsp, rch`` (nw, nloc); tp
-    (3, 16); ux/uy/uz (16,); ``consts`` = (1/4π, core, 0). Returns the number of coarse
+
+@njit(**_OPTS)
+def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail, toff, row_lo,
+                     row_hi, row_len, row_off, theta, fmax, core, rc4, consts, out):
+    """Add the far wake's velocity at ``targets`` to ``out``, in blocks of 16 targets
+    within each group of equal ``groups`` label, along the group's longest extent.
+
+    The evaluation dtype is that of ``consts`` = (1/4π, core, 0): the vertices relative to
+    the targets' centroid, the distances R (nloc, 4, 16) of a block, the coarse grids'
+    strengths, cut-offs (core² l²) and smooth cores (rc⁴ l⁴). Returns the number of coarse
     ring rows evaluated over all blocks and wakes."""
+    order, group_off = _block_order(targets, groups)
+    dt = consts.dtype
+    nt = targets.shape[0]
+    origin = np.zeros(3)
+    for t in range(nt):
+        for c in range(3):
+            origin[c] += targets[t, c]
+    origin /= nt
+    nv = verts.shape[1]
+    vloc = np.empty((3, nv), dtype=dt)
+    for c in range(3):
+        for v in range(nv):
+            vloc[c, v] = verts[c, v] - origin[c]
     i4p = consts[0]
     core_t = consts[1]
     zero = consts[2]
@@ -320,9 +371,22 @@ def _far_wake_kernel(targets, order, group_off, origin, verts, vloc, off, rows, 
     thi = np.empty(3)
     kmax = 1
     nmax = 1
+    nloc = 1
     for w in range(nw):
         kmax = max(kmax, rows[w])
         nmax = max(nmax, cols[w])
+        nloc = max(nloc, (rows[w] + 1) * (cols[w] + 1))
+    R = np.empty((nloc, 4, _BLOCK), dtype=dt)
+    gsp = np.zeros((nw, nloc), dtype=dt)
+    gch = np.zeros((nw, nloc), dtype=dt)
+    lsp = np.zeros((nw, nloc), dtype=dt)
+    lch = np.zeros((nw, nloc), dtype=dt)
+    rsp = np.zeros((nw, nloc), dtype=dt)
+    rch = np.zeros((nw, nloc), dtype=dt)
+    tp = np.empty((3, _BLOCK), dtype=dt)
+    ux = np.empty(_BLOCK, dtype=dt)
+    uy = np.empty(_BLOCK, dtype=dt)
+    uz = np.empty(_BLOCK, dtype=dt)
     rr = np.empty(kmax + 1, dtype=np.int64)
     last = np.full((nw, kmax + 1), -1, dtype=np.int64)     # partition of the coarse grids
     last_m = np.full(nw, -1, dtype=np.int64)
@@ -427,30 +491,10 @@ def far_wake_velocity(targets: np.ndarray, groups: np.ndarray, pack: FarWake, *,
         out = np.zeros((nt, 3))
     if nt == 0 or pack.rows.size == 0:
         return out
-    groups = np.asarray(groups)
-    # within a group, targets along its longest extent, so that a block of 16 is compact (a
-    # wing's block then spans a few metres, not the semi-span: tighter boxes, more merging)
-    key = np.empty(nt)
-    for label in np.unique(groups):
-        sel = groups == label
-        pts = targets[sel]
-        key[sel] = pts[:, int(np.argmax(np.ptp(pts, axis=0)))]
-    order = np.lexsort((key, groups))
-    labels = groups[order]
-    group_off = np.flatnonzero(np.r_[True, labels[1:] != labels[:-1], True]).astype(np.int64)
     dt = PRECISIONS[precision]
-    nw = pack.rows.size
-    nloc = int(((pack.rows + 1) * (pack.cols + 1)).max())
-    origin = targets.mean(axis=0)
-    vloc = np.ascontiguousarray(pack.verts - origin[:, None], dtype=dt)
-    R = np.empty((nloc, 4, _BLOCK), dtype=dt)
-    grids = [np.zeros((nw, nloc), dtype=dt) for _ in range(6)]
-    tp = np.empty((3, _BLOCK), dtype=dt)
-    acc = [np.empty(_BLOCK, dtype=dt) for _ in range(3)]
-    consts = np.array([1.0 / (4.0 * np.pi), core, 0.0], dtype=dt)
-    _far_wake_kernel(targets, order.astype(np.int64), group_off, origin, pack.verts, vloc,
-                     pack.off, pack.rows, pack.cols, pack.gamma, pack.goff, pack.tail,
-                     pack.toff, pack.row_lo,
-                     pack.row_hi, pack.row_len, pack.row_off, float(opening), MAX_MERGE,
-                     float(core), float(rc) ** 4, R, *grids, tp, *acc, consts, out)
+    groups = np.ascontiguousarray(groups, dtype=np.int64)
+    _far_wake_kernel(targets, groups, pack.verts, pack.off, pack.rows, pack.cols, pack.gamma,
+                     pack.goff, pack.tail, pack.toff, pack.row_lo, pack.row_hi, pack.row_len,
+                     pack.row_off, float(opening), MAX_MERGE, float(core), float(rc) ** 4,
+                     np.array([1.0 / (4.0 * np.pi), core, 0.0], dtype=dt), out)
     return out
