@@ -161,46 +161,66 @@ def _row_boxes(verts, off, rows, cols, row_off, lo, hi, ln):
                     ln[q] = max(ln[q], np.sqrt(_dist2(verts, v, v + st)))
 
 
+@njit(**_OPTS)
+def _run_boxes(rows, row_off, lo, hi, ln, nl, blo, bhi, bln):
+    """For every vertex row q of a wake and run length f = 2^L ≤ 2^nl that fits in it: the
+    bounding box ``blo/bhi[L, q]`` of vertex rows q..q+f and the run's length ``bln[L, q]``
+    (the sum of ``ln`` over rows q..q+f-1) [m]."""
+    for w in range(rows.shape[0]):
+        for r in range(rows[w] + 1):
+            q = row_off[w] + r
+            for L in range(nl + 1):
+                f = 1 << L
+                if r + f > rows[w]:
+                    break
+                length = 0.0
+                for i in range(q, q + f):
+                    length += ln[i]
+                bln[L, q] = length
+                for c in range(3):
+                    x = np.inf
+                    y = -np.inf
+                    for i in range(q, q + f + 1):
+                        x = min(x, lo[i, c])
+                        y = max(y, hi[i, c])
+                    blo[L, q, c] = x
+                    bhi[L, q, c] = y
+
+
 @njit(inline="always", **_OPTS)
-def _gap(tlo, thi, lo, hi, q0, q1):
-    """Distance [m] between the box (tlo, thi) and the box of vertex rows q0..q1."""
+def _gap(tlo, thi, lo, hi):
+    """Distance [m] between the boxes (tlo, thi) and (lo, hi)."""
     d2 = 0.0
     for c in range(3):
-        a = np.inf
-        b = -np.inf
-        for q in range(q0, q1 + 1):
-            a = min(a, lo[q, c])
-            b = max(b, hi[q, c])
-        g = max(0.0, max(a - thi[c], tlo[c] - b))
+        g = max(0.0, max(lo[c] - thi[c], tlo[c] - hi[c]))
         d2 += g * g
     return np.sqrt(d2)
 
 
 @njit(**_OPTS)
-def _partition(k, q0, tlo, thi, lo, hi, ln, theta, fmax, rr):
+def _partition(k, q0, tlo, thi, blo, bhi, bln, theta, fmax, rr):
     """Vertex rows rr[0..m] (rr[0] = 1, rr[m] = k) splitting the far ring rows 1..k-1 of a
-    wake into runs that each satisfy length <= theta * distance (single rows always do);
-    returns m."""
+    wake into runs that each satisfy length <= theta * distance (single rows always do;
+    run boxes and lengths from :func:`_run_boxes`); returns m."""
     rr[0] = 1
     m = 0
     i = 1
     f = 1
+    lf = 0                                  # f = 2^lf
     while i < k:
         while f > 1:
             if i + f <= k:
-                length = 0.0
-                for r in range(i, i + f):
-                    length += ln[q0 + r]
-                if length <= theta * _gap(tlo, thi, lo, hi, q0 + i, q0 + i + f):
+                q = q0 + i
+                if bln[lf, q] <= theta * _gap(tlo, thi, blo[lf, q], bhi[lf, q]):
                     break
             f //= 2
+            lf -= 1
         while 2 * f <= fmax and i + 2 * f <= k:
-            length = 0.0
-            for r in range(i, i + 2 * f):
-                length += ln[q0 + r]
-            if length > theta * _gap(tlo, thi, lo, hi, q0 + i, q0 + i + 2 * f):
+            q = q0 + i
+            if bln[lf + 1, q] > theta * _gap(tlo, thi, blo[lf + 1, q], bhi[lf + 1, q]):
                 break
             f *= 2
+            lf += 1
         i += f
         m += 1
         rr[m] = i
@@ -391,6 +411,14 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
     last = np.full((nw, kmax + 1), -1, dtype=np.int64)     # partition of the coarse grids
     last_m = np.full(nw, -1, dtype=np.int64)
     mean = np.empty((nw, kmax + 2, nmax + 2))
+    nl = 0
+    while (2 << nl) <= fmax:
+        nl += 1
+    nq = row_len.shape[0]
+    blo = np.empty((nl + 1, nq, 3))
+    bhi = np.empty((nl + 1, nq, 3))
+    bln = np.empty((nl + 1, nq))
+    _run_boxes(rows, row_off, row_lo, row_hi, row_len, nl, blo, bhi, bln)
     evaluated = 0
     for grp in range(group_off.shape[0] - 1):
         for t0 in range(group_off[grp], group_off[grp + 1], _BLOCK):
@@ -409,8 +437,7 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
             sz[:] = 0.0
             for w in range(nw):
                 st = cols[w] + 1
-                m = _partition(rows[w], row_off[w], tlo, thi, row_lo, row_hi, row_len, theta,
-                               fmax, rr)
+                m = _partition(rows[w], row_off[w], tlo, thi, blo, bhi, bln, theta, fmax, rr)
                 evaluated += m
                 # first coarse row that differs from the last block's grid of this wake
                 q_new = m + 1 if m == last_m[w] else 0
