@@ -241,7 +241,7 @@ def _pair(R, a, b, j, g, cut, core, zero):
     nn = n1 * n2
     den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
                 + R[a, 2, j] * R[b, 2, j])
-    ok = (c2 > cut) & (n1 > core) & (n2 > core)
+    ok = (c2 > cut) & (min(n1, n2) > core)
     k = g * (n1 + n2) / den if ok else zero
     return k, cx, cy, cz, c2
 
