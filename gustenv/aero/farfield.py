@@ -23,7 +23,7 @@ O(U Δt / d) each step; a row hierarchy gets the same saving without a drift to 
 targets' centroid in double (the aircraft flies kilometres from the origin of G), then every
 segment is evaluated in float32 (8 lanes per AVX2 register, reciprocal estimates) and each
 wake's sum at a block is added to float64: ~2e-6 relative error, far below the
-discretisation; ~1.5× faster on this project's reference core (AMD znver1).
+discretisation; ~1.7× faster on this project's reference core (AMD znver1).
 
 With θ = 0 and double precision the result equals
 :func:`gustenv.aero.wake.velocity_from_grids` of the ``"far"`` packing to round-off.
