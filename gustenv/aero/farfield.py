@@ -23,7 +23,7 @@ O(U Δt / d) each step; a row hierarchy gets the same saving without a drift to 
 targets' centroid in double (the aircraft flies kilometres from the origin of G), then every
 segment is evaluated in float32 (8 lanes per AVX2 register, reciprocal estimates) and each
 wake's sum at a block is added to float64: ~2e-6 relative error, far below the
-discretisation; ~1.5× faster on this project's reference core (AMD znver1).
+discretisation; ~1.7× faster on this project's reference core (AMD znver1).
 
 With θ = 0 and double precision the result equals
 :func:`gustenv.aero.wake.velocity_from_grids` of the ``"far"`` packing to round-off.
@@ -163,46 +163,66 @@ def _row_boxes(verts, off, rows, cols, row_off, lo, hi, ln):
                     ln[q] = max(ln[q], np.sqrt(_dist2(verts, v, v + st)))
 
 
+@njit(**_OPTS)
+def _run_boxes(rows, row_off, lo, hi, ln, nl, blo, bhi, bln):
+    """For every vertex row q of a wake and run length f = 2^L ≤ 2^nl that fits in it: the
+    bounding box ``blo/bhi[L, q]`` of vertex rows q..q+f and the run's length ``bln[L, q]``
+    (the sum of ``ln`` over rows q..q+f-1) [m]."""
+    for w in range(rows.shape[0]):
+        for r in range(rows[w] + 1):
+            q = row_off[w] + r
+            for L in range(nl + 1):
+                f = 1 << L
+                if r + f > rows[w]:
+                    break
+                length = 0.0
+                for i in range(q, q + f):
+                    length += ln[i]
+                bln[L, q] = length
+                for c in range(3):
+                    x = np.inf
+                    y = -np.inf
+                    for i in range(q, q + f + 1):
+                        x = min(x, lo[i, c])
+                        y = max(y, hi[i, c])
+                    blo[L, q, c] = x
+                    bhi[L, q, c] = y
+
+
 @njit(inline="always", **_OPTS)
-def _gap(tlo, thi, lo, hi, q0, q1):
-    """Distance [m] between the box (tlo, thi) and the box of vertex rows q0..q1."""
+def _gap(tlo, thi, lo, hi):
+    """Distance [m] between the boxes (tlo, thi) and (lo, hi)."""
     d2 = 0.0
     for c in range(3):
-        a = np.inf
-        b = -np.inf
-        for q in range(q0, q1 + 1):
-            a = min(a, lo[q, c])
-            b = max(b, hi[q, c])
-        g = max(0.0, max(a - thi[c], tlo[c] - b))
+        g = max(0.0, max(lo[c] - thi[c], tlo[c] - hi[c]))
         d2 += g * g
     return np.sqrt(d2)
 
 
 @njit(**_OPTS)
-def _partition(k, q0, tlo, thi, lo, hi, ln, theta, fmax, rr):
+def _partition(k, q0, tlo, thi, blo, bhi, bln, theta, fmax, rr):
     """Vertex rows rr[0..m] (rr[0] = 1, rr[m] = k) splitting the far ring rows 1..k-1 of a
-    wake into runs that each satisfy length <= theta * distance (single rows always do);
-    returns m."""
+    wake into runs that each satisfy length <= theta * distance (single rows always do;
+    run boxes and lengths from :func:`_run_boxes`); returns m."""
     rr[0] = 1
     m = 0
     i = 1
     f = 1
+    lf = 0                                  # f = 2^lf
     while i < k:
         while f > 1:
             if i + f <= k:
-                length = 0.0
-                for r in range(i, i + f):
-                    length += ln[q0 + r]
-                if length <= theta * _gap(tlo, thi, lo, hi, q0 + i, q0 + i + f):
+                q = q0 + i
+                if bln[lf, q] <= theta * _gap(tlo, thi, blo[lf, q], bhi[lf, q]):
                     break
             f //= 2
+            lf -= 1
         while 2 * f <= fmax and i + 2 * f <= k:
-            length = 0.0
-            for r in range(i, i + 2 * f):
-                length += ln[q0 + r]
-            if length > theta * _gap(tlo, thi, lo, hi, q0 + i, q0 + i + 2 * f):
+            q = q0 + i
+            if bln[lf + 1, q] > theta * _gap(tlo, thi, blo[lf + 1, q], bhi[lf + 1, q]):
                 break
             f *= 2
+            lf += 1
         i += f
         m += 1
         rr[m] = i
@@ -223,7 +243,7 @@ def _pair(R, a, b, j, g, cut, core, zero):
     nn = n1 * n2
     den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
                 + R[a, 2, j] * R[b, 2, j])
-    ok = (c2 > cut) & (n1 > core) & (n2 > core)
+    ok = (c2 > cut) & (min(n1, n2) > core)
     k = g * (n1 + n2) / den if ok else zero
     return k, cx, cy, cz, c2
 
@@ -299,17 +319,68 @@ def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, tail, toff, verts, core2,
 
 
 @njit(**_OPTS)
-def _far_wake_kernel(targets, order, group_off, origin, verts, vloc, off, rows, cols, gamma,
-                     goff, tail, toff, row_lo, row_hi, row_len, row_off, theta, fmax, core, rc4,
-                     R, gsp, gch, lsp, lch, rsp, rch, tp, ux, uy, uz, consts, out):
-    """Add the far wake's velocity at ``targets[order]`` to ``out``, in blocks of 16 targets
-    within each group ``order[group_off[g]:group_off[g + 1]]``.
+def _block_order(targets, groups):
+    """Targets sorted by group label, then within a group along its longest extent (stable):
+    returns ``order`` and ``group_off``, the start of each group in it (and the end)."""
+    nt = targets.shape[0]
+    labels = np.unique(groups)
+    order = np.empty(nt, dtype=np.int64)
+    group_off = np.empty(labels.shape[0] + 1, dtype=np.int64)
+    sel = np.empty(nt, dtype=np.int64)
+    key = np.empty(nt)
+    lo = np.empty(3)
+    hi = np.empty(3)
+    n0 = 0
+    for g in range(labels.shape[0]):
+        group_off[g] = n0
+        ns = 0
+        for t in range(nt):
+            if groups[t] == labels[g]:
+                sel[ns] = t
+                ns += 1
+        lo[:] = np.inf
+        hi[:] = -np.inf
+        for i in range(ns):
+            for c in range(3):
+                lo[c] = min(lo[c], targets[sel[i], c])
+                hi[c] = max(hi[c], targets[sel[i], c])
+        ax = 0
+        for c in range(1, 3):
+            if hi[c] - lo[c] > hi[ax] - lo[ax]:
+                ax = c
+        for i in range(ns):
+            key[i] = targets[sel[i], ax]
+        srt = np.argsort(key[:ns], kind="mergesort")
+        for i in range(ns):
+            order[n0 + i] = sel[srt[i]]
+        n0 += ns
+    group_off[labels.shape[0]] = n0
+    return order, group_off
 
-    The evaluation dtype is that of the scratch arrays: ``vloc`` (3, nv), the vertices
-    relative to ``origin``; R (nloc, 4, 16); the coarse grids' strengths, cut-offs
-    (core² l²) and smooth cores (rc⁴ l⁴) ``gsp, gch, lsp, lch, rsp, rch`` (nw, nloc); tp
-    (3, 16); ux/uy/uz (16,); ``consts`` = (1/4π, core, 0). Returns the number of coarse
+
+@njit(**_OPTS)
+def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail, toff, row_lo,
+                     row_hi, row_len, row_off, theta, fmax, core, rc4, consts, out):
+    """Add the far wake's velocity at ``targets`` to ``out``, in blocks of 16 targets
+    within each group of equal ``groups`` label, along the group's longest extent.
+
+    The evaluation dtype is that of ``consts`` = (1/4π, core, 0): the vertices relative to
+    the targets' centroid, the distances R (nloc, 4, 16) of a block, the coarse grids'
+    strengths, cut-offs (core² l²) and smooth cores (rc⁴ l⁴). Returns the number of coarse
     ring rows evaluated over all blocks and wakes."""
+    order, group_off = _block_order(targets, groups)
+    dt = consts.dtype
+    nt = targets.shape[0]
+    origin = np.zeros(3)
+    for t in range(nt):
+        for c in range(3):
+            origin[c] += targets[t, c]
+    origin /= nt
+    nv = verts.shape[1]
+    vloc = np.empty((3, nv), dtype=dt)
+    for c in range(3):
+        for v in range(nv):
+            vloc[c, v] = verts[c, v] - origin[c]
     i4p = consts[0]
     core_t = consts[1]
     zero = consts[2]
@@ -322,13 +393,34 @@ def _far_wake_kernel(targets, order, group_off, origin, verts, vloc, off, rows, 
     thi = np.empty(3)
     kmax = 1
     nmax = 1
+    nloc = 1
     for w in range(nw):
         kmax = max(kmax, rows[w])
         nmax = max(nmax, cols[w])
+        nloc = max(nloc, (rows[w] + 1) * (cols[w] + 1))
+    R = np.empty((nloc, 4, _BLOCK), dtype=dt)
+    gsp = np.zeros((nw, nloc), dtype=dt)
+    gch = np.zeros((nw, nloc), dtype=dt)
+    lsp = np.zeros((nw, nloc), dtype=dt)
+    lch = np.zeros((nw, nloc), dtype=dt)
+    rsp = np.zeros((nw, nloc), dtype=dt)
+    rch = np.zeros((nw, nloc), dtype=dt)
+    tp = np.empty((3, _BLOCK), dtype=dt)
+    ux = np.empty(_BLOCK, dtype=dt)
+    uy = np.empty(_BLOCK, dtype=dt)
+    uz = np.empty(_BLOCK, dtype=dt)
     rr = np.empty(kmax + 1, dtype=np.int64)
     last = np.full((nw, kmax + 1), -1, dtype=np.int64)     # partition of the coarse grids
     last_m = np.full(nw, -1, dtype=np.int64)
     mean = np.empty((nw, kmax + 2, nmax + 2))
+    nl = 0
+    while (2 << nl) <= fmax:
+        nl += 1
+    nq = row_len.shape[0]
+    blo = np.empty((nl + 1, nq, 3))
+    bhi = np.empty((nl + 1, nq, 3))
+    bln = np.empty((nl + 1, nq))
+    _run_boxes(rows, row_off, row_lo, row_hi, row_len, nl, blo, bhi, bln)
     evaluated = 0
     for grp in range(group_off.shape[0] - 1):
         for t0 in range(group_off[grp], group_off[grp + 1], _BLOCK):
@@ -347,8 +439,7 @@ def _far_wake_kernel(targets, order, group_off, origin, verts, vloc, off, rows, 
             sz[:] = 0.0
             for w in range(nw):
                 st = cols[w] + 1
-                m = _partition(rows[w], row_off[w], tlo, thi, row_lo, row_hi, row_len, theta,
-                               fmax, rr)
+                m = _partition(rows[w], row_off[w], tlo, thi, blo, bhi, bln, theta, fmax, rr)
                 evaluated += m
                 # first coarse row that differs from the last block's grid of this wake
                 q_new = m + 1 if m == last_m[w] else 0
@@ -429,30 +520,10 @@ def far_wake_velocity(targets: np.ndarray, groups: np.ndarray, pack: FarWake, *,
         out = np.zeros((nt, 3))
     if nt == 0 or pack.rows.size == 0:
         return out
-    groups = np.asarray(groups)
-    # within a group, targets along its longest extent, so that a block of 16 is compact (a
-    # wing's block then spans a few metres, not the semi-span: tighter boxes, more merging)
-    key = np.empty(nt)
-    for label in np.unique(groups):
-        sel = groups == label
-        pts = targets[sel]
-        key[sel] = pts[:, int(np.argmax(np.ptp(pts, axis=0)))]
-    order = np.lexsort((key, groups))
-    labels = groups[order]
-    group_off = np.flatnonzero(np.r_[True, labels[1:] != labels[:-1], True]).astype(np.int64)
     dt = PRECISIONS[precision]
-    nw = pack.rows.size
-    nloc = int(((pack.rows + 1) * (pack.cols + 1)).max())
-    origin = targets.mean(axis=0)
-    vloc = np.ascontiguousarray(pack.verts - origin[:, None], dtype=dt)
-    R = np.empty((nloc, 4, _BLOCK), dtype=dt)
-    grids = [np.zeros((nw, nloc), dtype=dt) for _ in range(6)]
-    tp = np.empty((3, _BLOCK), dtype=dt)
-    acc = [np.empty(_BLOCK, dtype=dt) for _ in range(3)]
-    consts = np.array([1.0 / (4.0 * np.pi), core, 0.0], dtype=dt)
-    _far_wake_kernel(targets, order.astype(np.int64), group_off, origin, pack.verts, vloc,
-                     pack.off, pack.rows, pack.cols, pack.gamma, pack.goff, pack.tail,
-                     pack.toff, pack.row_lo,
-                     pack.row_hi, pack.row_len, pack.row_off, float(opening), MAX_MERGE,
-                     float(core), float(rc) ** 4, R, *grids, tp, *acc, consts, out)
+    groups = np.ascontiguousarray(groups, dtype=np.int64)
+    _far_wake_kernel(targets, groups, pack.verts, pack.off, pack.rows, pack.cols, pack.gamma,
+                     pack.goff, pack.tail, pack.toff, pack.row_lo, pack.row_hi, pack.row_len,
+                     pack.row_off, float(opening), MAX_MERGE, float(core), float(rc) ** 4,
+                     np.array([1.0 / (4.0 * np.pi), core, 0.0], dtype=dt), out)
     return out
