@@ -1,17 +1,17 @@
-"""Far-wake kernel (:mod:`gustenv.aero.farfield`) on a recorded HALE state: median wall time
-of the far-wake and bound-lattice calls at θ = 0.25 (single, double) and θ = 0 (double), one
-thread. Prints a markdown table.
+"""Far-wake kernel (:mod:`gustenv.aero.farfield`) on a HALE state: median wall time of the
+far-wake and bound-lattice (bound rings alone) calls at θ = 0.25 (single, double) and θ = 0
+(double), one thread. Prints a markdown table.
 
-    python benchmarks/bench_farfield.py STATE.pkl [--save REF.npz | --check REF.npz]
+    python benchmarks/bench_farfield.py [--steps 40] [--save REF.npz | --check REF.npz]
 
-STATE.pkl: a pickled dict with ``lattice`` (gustenv.aero.Lattice), ``wakes`` (Wake list) and
-``gamma`` (bound circulations), e.g. recorded from a HALE simulation.
+The state is the flexible HALE's after ``--steps`` coupled steps through regular von Kármán
+turbulence (692 targets, 5 wakes of 20 rows); ``--save``/``--check`` keep and compare the
+outputs (largest deviation relative to the largest value) across kernel versions.
 """
 
 from __future__ import annotations
 
 import argparse
-import pickle
 import sys
 from pathlib import Path
 
@@ -30,17 +30,22 @@ CASES = [("θ=0.25 single", 0.25, "single"), ("θ=0.25 double", 0.25, "double"),
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("state")
+    p.add_argument("--steps", type=int, default=40)
     p.add_argument("--save")
     p.add_argument("--check")
     p.add_argument("--repeat", type=int, default=300)
     a = p.parse_args()
-    with open(a.state, "rb") as f:
-        d = pickle.load(f)
-    g = d["lattice"].geometry
+    from gustenv.sim import Simulation
+    from gustenv.wind import von_karman
+    sim = Simulation("flexible", wind=von_karman("regular", seed=1))
+    for _ in range(a.steps):
+        sim.step()
+    uvlm = sim.uvlm
+    g = uvlm.lattice.geometry
     T = np.ascontiguousarray(g.targets)
-    packs = {"far wake": ff.pack_far_wake(d["wakes"]),
-             "lattice": ff.pack_lattice(g.rings, d["gamma"], d["wakes"], g.offsets)}
+    packs = {"far wake": ff.pack_far_wake(uvlm.wakes),
+             "lattice": ff.pack_lattice(g.rings, uvlm.result.gamma, uvlm.wakes, g.offsets,
+                                        first_wake_row=False)}
     ref = dict(np.load(a.check)) if a.check else None
     rows, outs = [], {}
     for label, th, prec in CASES:

@@ -19,11 +19,14 @@ its circulation and only convects, but relative to the aircraft it moves by one 
 0.25 m on the HALE) and the targets deform with the beam, so the per-row influence changes by
 O(U Δt / d) each step; a row hierarchy gets the same saving without a drift to control.
 
-*Single precision* (``precision="single"``). Targets and vertices are shifted to the
-targets' centroid in double (the aircraft flies kilometres from the origin of G), then every
-segment is evaluated in float32 (8 lanes per AVX2 register, reciprocal estimates) and each
-wake's sum at a block is added to float64: ~2e-6 relative error, far below the
-discretisation; ~1.7× faster on this project's reference core (AMD znver1).
+*Single precision* (``precision="single"``). The target − vertex differences are formed in
+double and rounded to float32 (so they carry float32's relative precision of the distance,
+not of the coordinates: the aircraft flies kilometres from the origin of G, and a target at
+the midpoint of its own bound segment stays on that segment's line to ~1e-8 of its length,
+inside the vortex core), then every segment is evaluated in float32 (8 lanes per AVX2
+register, reciprocal estimates) and each wake's sum at a block is added to float64: ~2e-6
+relative error, far below the discretisation; ~1.7× faster on this project's reference core
+(AMD znver1).
 
 With θ = 0 and double precision the result equals
 :func:`gustenv.aero.wake.velocity_from_grids` of the ``"far"`` packing to round-off.
@@ -364,23 +367,12 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
     """Add the far wake's velocity at ``targets`` to ``out``, in blocks of 16 targets
     within each group of equal ``groups`` label, along the group's longest extent.
 
-    The evaluation dtype is that of ``consts`` = (1/4π, core, 0): the vertices relative to
-    the targets' centroid, the distances R (nloc, 4, 16) of a block, the coarse grids'
-    strengths, cut-offs (core² l²) and smooth cores (rc⁴ l⁴). Returns the number of coarse
+    The evaluation dtype is that of ``consts`` = (1/4π, core, 0): the target − vertex
+    differences R (nloc, 4, 16) of a block (formed in double, then rounded), the coarse
+    grids' strengths, cut-offs (core² l²) and smooth cores (rc⁴ l⁴). Returns the number of coarse
     ring rows evaluated over all blocks and wakes."""
     order, group_off = _block_order(targets, groups)
     dt = consts.dtype
-    nt = targets.shape[0]
-    origin = np.zeros(3)
-    for t in range(nt):
-        for c in range(3):
-            origin[c] += targets[t, c]
-    origin /= nt
-    nv = verts.shape[1]
-    vloc = np.empty((3, nv), dtype=dt)
-    for c in range(3):
-        for v in range(nv):
-            vloc[c, v] = verts[c, v] - origin[c]
     i4p = consts[0]
     core_t = consts[1]
     zero = consts[2]
@@ -405,7 +397,7 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
     lch = np.zeros((nw, nloc), dtype=dt)
     rsp = np.zeros((nw, nloc), dtype=dt)
     rch = np.zeros((nw, nloc), dtype=dt)
-    tp = np.empty((3, _BLOCK), dtype=dt)
+    tp = np.empty((3, _BLOCK))
     ux = np.empty(_BLOCK, dtype=dt)
     uy = np.empty(_BLOCK, dtype=dt)
     uz = np.empty(_BLOCK, dtype=dt)
@@ -431,7 +423,7 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
             for j in range(_BLOCK):
                 t = order[t0 + j] if j < nb else order[t0]
                 for c in range(3):
-                    tp[c, j] = targets[t, c] - origin[c]
+                    tp[c, j] = targets[t, c]
                     tlo[c] = min(tlo[c], targets[t, c])
                     thi[c] = max(thi[c], targets[t, c])
             sx[:] = 0.0
@@ -456,17 +448,20 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
                     for j in range(st):
                         v = off[w] + rr[q] * st + j
                         a = q * st + j
-                        vx = vloc[0, v]
-                        vy = vloc[1, v]
-                        vz = vloc[2, v]
-                        for jj in range(_BLOCK):
+                        vx = verts[0, v]
+                        vy = verts[1, v]
+                        vz = verts[2, v]
+                        for jj in range(_BLOCK):        # differences in double, then rounded
                             x = tp[0, jj] - vx
                             y = tp[1, jj] - vy
                             z = tp[2, jj] - vz
                             R[a, 0, jj] = x
                             R[a, 1, jj] = y
                             R[a, 2, jj] = z
-                            R[a, 3, jj] = np.sqrt(x * x + y * y + z * z)
+                            xf = R[a, 0, jj]
+                            yf = R[a, 1, jj]
+                            zf = R[a, 2, jj]
+                            R[a, 3, jj] = np.sqrt(xf * xf + yf * yf + zf * zf)
                 ux[:] = zero
                 uy[:] = zero
                 uz[:] = zero

@@ -398,7 +398,7 @@ class UVLM:
         g = lattice.geometry
         pack = pack_lattice(g.rings, gamma, self.wakes, g.offsets, first_wake_row=False)
         return far_wake_velocity(targets, surf, pack, core=self.core, rc=self.rc,
-                                 opening=self.far_opening, precision="double")
+                                 opening=self.far_opening, precision=self.far_precision)
 
     def _refine(self, lattice, rhs):
         """The first solve of a step: Γ solving A Γ = rhs for ``lattice`` from the cached LU
