@@ -365,8 +365,7 @@ class UVLM:
         vb = self._background_at(lattice, t)
         v_far = self._far_wake_velocity(g.targets, g.target_surface)
         if self.near_reuse_tol is None:
-            v_near = velocity_from_grids(np.ascontiguousarray(g.targets),
-                                         pack_near(g, self.wakes), self.core, rc=self.rc)
+            v_near = self._near_velocity_at(g)
         else:
             v_near = self._near_wake_velocity(g)
         rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel + v_far[:nc] + v_near[:nc],
@@ -396,7 +395,7 @@ class UVLM:
         ring line) at ``targets`` lying on surfaces ``surf``: one pass of the far-wake
         kernel."""
         g = lattice.geometry
-        pack = pack_lattice(g.rings, gamma, self.wakes, g.offsets, first_wake_row=False)
+        pack = pack_lattice(g, gamma, self.wakes, "bound")
         return far_wake_velocity(targets, surf, pack, core=self.core, rc=self.rc,
                                  opening=self.far_opening, precision=self.far_precision)
 
@@ -472,10 +471,20 @@ class UVLM:
         if (c is not None and c[0] == self._step_id and c[1].shape == g.targets.shape
                 and _fastpath.max_displacement(g.targets, c[1]) <= self.near_reuse_tol):
             return c[2]
-        v = velocity_from_grids(np.ascontiguousarray(g.targets), pack_near(g, self.wakes),
-                                self.core, rc=self.rc)
+        v = self._near_velocity_at(g)
         self._near = (self._step_id, g.targets.copy(), v)
         return v
+
+    def _near_velocity_at(self, g):
+        """The first wake row's velocity (nt, 3) at the solve targets of geometry ``g``: the
+        grid kernel in double precision, the far-wake kernel in float32 with
+        ``far_wake_precision="single"``."""
+        if self.far_precision == "double":
+            return velocity_from_grids(np.ascontiguousarray(g.targets),
+                                       pack_near(g, self.wakes), self.core, rc=self.rc)
+        pack = pack_lattice(g, np.zeros(g.colloc.shape[0]), self.wakes, "near")
+        return far_wake_velocity(g.targets, g.target_surface, pack, core=self.core, rc=self.rc,
+                                 precision=self.far_precision)
 
     def _far_wake_velocity(self, targets, surf):
         c = self._far

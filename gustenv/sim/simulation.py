@@ -29,28 +29,37 @@ from gustenv.sim.trim import TrimResult, trim
 from gustenv.structure import FrameMotion, Loads, NewmarkIntegrator, initial_state
 from gustenv.wind import UniformWind, WindField
 
-__all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_EXACT"]
+__all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_DIRECT", "UVLM_EXACT"]
 
-#: UVLM options of the coupled step (override with ``uvlm_options``): within a step's FSI
-#: iterations the far wake's induced velocity is reused at points that moved < 5 mm, the
-#: first wake row's while no point moved > 1 mm (sub-iterations move the lattice by
-#: ~0.1 mm); the AIC's LU is reused within 20 mm of a rigid motion of the factored lattice
-#: as long as no panel normal turned by more than 5e-3 rad (a deflected control surface
-#: does), the bound velocity matrix within 5 mm (the loads are far more sensitive to it);
-#: the far wake is evaluated in float32 with distant rows merged at an opening θ = 0.25
-#: (:mod:`gustenv.aero.farfield`). Measured on the flexible HALE in regular von Kármán
-#: turbulence against the exact UVLM: root moments within 0.064 N m over 40 open-loop steps
-#: (ranges 374 N m in-plane, 119 N m out-of-plane) and within 0.082 N m over 60 steps of
-#: random elevator and aileron commands (ranges 392 / 146 N m) — the FSI tolerance's own
-#: noise; 40 -> 12.1 ms per step open loop, 51 -> 17 ms with random commands.
-UVLM_DEFAULTS = {"wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3, "aic_reuse_tol": 2e-2,
-                 "aic_normal_tol": 5e-3, "velocity_reuse_tol": 5e-3, "far_wake_opening": 0.25,
-                 "far_wake_precision": "single"}
+#: UVLM options of the coupled step (override with ``uvlm_options``). The bound problem is
+#: solved "refined" (:class:`~gustenv.aero.UVLM`): each step's first solve refines the
+#: cached LU's Γ against the exact normal-wash, evaluated with the bound velocity at the
+#: force points in one float32 pass (rows merged at θ = 0.25), refining to 1e-3 of max |Γ|
+#: (the LU is refactored only if three passes do not get there); the FSI sub-iterations are
+#: increments on it while the lattice is within 2 mm of a rigid motion of the first solve's
+#: (a float32 velocity matrix, rebuilt beyond 50 mm, carries ΔΓ). Within a step the far
+#: wake's velocity (float32, θ = 0.25: :mod:`gustenv.aero.farfield`) is reused at points
+#: that moved < 5 mm, the first wake row's while no point moved > 1 mm. Measured on the
+#: flexible HALE in regular von Kármán turbulence against the exact UVLM
+#: (``benchmarks/bench_uvlm_accuracy.py``): root moments within 0.051 N m over 40 open-loop
+#: steps (ranges 374 N m in-plane, 121 N m out-of-plane) and 0.106 N m over 60 steps of
+#: random elevator and aileron commands (ranges 342 / 127 N m), against 0.043 / 0.078 N m
+#: between exact solves at the FSI tolerance 1e-4 and converged to 1e-6.
+UVLM_DEFAULTS = {"bound_solver": "refined", "refine_tol": 1e-3, "anchor_tol": 2e-3,
+                 "velocity_reuse_tol": 5e-2, "wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3,
+                 "far_wake_opening": 0.25, "far_wake_precision": "single"}
+
+#: The previous defaults (session 3): direct solves, the LU reused within 20 mm of a rigid
+#: motion while no normal turned > 5e-3 rad, the bound velocity matrix within 5 mm; root
+#: moments within 0.063 / 0.092 N m of exact (same conditions as above).
+UVLM_DIRECT = {"bound_solver": "direct", "wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3,
+               "aic_reuse_tol": 2e-2, "aic_normal_tol": 5e-3, "velocity_reuse_tol": 5e-3,
+               "far_wake_opening": 0.25, "far_wake_precision": "single"}
 
 #: ``uvlm_options`` for exact UVLM solves in the coupled step.
-UVLM_EXACT = {"wake_reuse_tol": 0.0, "near_wake_reuse_tol": None, "aic_reuse_tol": 0.0,
-              "aic_normal_tol": None, "velocity_reuse_tol": None, "far_wake_opening": 0.0,
-              "far_wake_precision": "double"}
+UVLM_EXACT = {"bound_solver": "direct", "wake_reuse_tol": 0.0, "near_wake_reuse_tol": None,
+              "aic_reuse_tol": 0.0, "aic_normal_tol": None, "velocity_reuse_tol": None,
+              "far_wake_opening": 0.0, "far_wake_precision": "double"}
 
 #: FSI iteration after which a step still not converged drops the quasi-Newton model's
 #: secant columns from earlier steps (typical steps converge in 4-7 iterations; under abrupt
