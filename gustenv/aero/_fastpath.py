@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["kabsch_rotation", "rigid_fit", "force_points", "gather_grids", "max_displacement",
-           "moved_points"]
+__all__ = ["kabsch_rotation", "rigid_reference", "rigid_fit", "force_points", "gather_grids", "max_displacement",
+           "moved_points", "rotated_sum"]
 
 _OPTS = dict(cache=True, fastmath=False, error_model="numpy")
 
@@ -28,6 +28,41 @@ def kabsch_rotation(h):
         for i in range(3):
             v[i, 2] = -v[i, 2]
     return v @ u.T
+
+
+@njit(**_OPTS)
+def rigid_reference(verts, probe):
+    """(y, r, extent, d) of vertices ``verts`` (n, 3) [m] for :func:`rigid_fit`: centred
+    vertices y, their distances r from the centroid, the largest |coordinate| of y, and the
+    distances d between the ``probe`` vertices."""
+    n = verts.shape[0]
+    c = np.zeros(3)
+    for i in range(n):
+        for x in range(3):
+            c[x] += verts[i, x]
+    for x in range(3):
+        c[x] /= n
+    y = np.empty((n, 3))
+    r = np.empty(n)
+    extent = 0.0
+    for i in range(n):
+        r2 = 0.0
+        for x in range(3):
+            e = verts[i, x] - c[x]
+            y[i, x] = e
+            r2 += e * e
+            extent = max(extent, abs(e))
+        r[i] = np.sqrt(r2)
+    k = probe.shape[0]
+    d = np.empty((k, k))
+    for a in range(k):
+        for b in range(k):
+            s = 0.0
+            for x in range(3):
+                e = verts[probe[a], x] - verts[probe[b], x]
+                s += e * e
+            d[a, b] = np.sqrt(s)
+    return y, r, extent, d
 
 
 @njit(**_OPTS)
@@ -132,3 +167,18 @@ def moved_points(a, b, tol):
             k += 1
     return out[:k]
 
+
+
+@njit(**_OPTS)
+def rotated_sum(v0, rot, w, m, out):
+    """``out[i] = rot · v0[i] + m · (w[i], w[nf + i], w[2 nf + i])`` for i < nf: a velocity
+    (nf, 3) moved to a rotated frame plus a coordinate-major (3 nf,) increment mapped by
+    ``m`` (3, 3)."""
+    nf = v0.shape[0]
+    for i in range(nf):
+        a = np.float64(w[i])
+        b = np.float64(w[nf + i])
+        c = np.float64(w[2 * nf + i])
+        for p in range(3):
+            out[i, p] = (rot[p, 0] * v0[i, 0] + rot[p, 1] * v0[i, 1] + rot[p, 2] * v0[i, 2]
+                         + m[p, 0] * a + m[p, 1] * b + m[p, 2] * c)

@@ -11,6 +11,8 @@ trailing-edge ring's circulation, so its influence is added to that ring's colum
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 from scipy.linalg.lapack import dgetrs as _getrs
@@ -65,6 +67,14 @@ def wake_strip_segments(lattice: Lattice, te_lines, ends):
     return (np.ascontiguousarray(cat(sa)), np.ascontiguousarray(cat(sb)), cat(rp), cat(rm))
 
 
+@lru_cache(maxsize=16)
+def _probe(n: int) -> np.ndarray:
+    """Up to 8 vertex indices spread over 0..n-1 (the rigid fit's quick distance checks)."""
+    p = np.unique(np.linspace(0, n - 1, 8).astype(np.int64))
+    p.setflags(write=False)
+    return p
+
+
 class RigidReference:
     """Ring vertices (nv, 3) of a lattice, kept to recognise a later lattice as a rigid
     motion of them: :meth:`match` returns the best-fit rotation (Kabsch) when every vertex
@@ -76,13 +86,9 @@ class RigidReference:
     def __init__(self, verts: np.ndarray, normals: np.ndarray | None = None):
         self.normals = None if normals is None else normals.copy()
         self.last_error = np.inf     # residual [m] of the last successful match
-        y = verts - verts.mean(axis=0)
-        self.verts, self.radii = y, np.sqrt(np.einsum("ij,ij->i", y, y))
-        self.extent = float(np.abs(y).max())
-        self.probe = np.unique(np.linspace(0, verts.shape[0] - 1, 8).astype(np.int64))
-        p = verts[self.probe]
-        d = p[:, None, :] - p[None, :, :]
-        self.probe_d = np.sqrt(np.einsum("ijk,ijk->ij", d, d))
+        self.probe = _probe(verts.shape[0])
+        self.verts, self.radii, self.extent, self.probe_d = _fastpath.rigid_reference(
+            verts, self.probe)
 
     def match(self, verts: np.ndarray, tol: float, normals: np.ndarray | None = None,
               normal_tol: float | None = None):

@@ -80,28 +80,38 @@ def pack_ring_grids(verts, gammas, tails=None) -> FarWake:
     """Pack ring grids: vertices ``verts[i]`` (K+1, N+1, 3) [m], G, ring circulations
     ``gammas[i]`` (K, N) [m²/s] and optional ``tails[i]`` (N,) (default 0); see
     :class:`FarWake` for what rows 0 and the tail mean."""
-    ints = lambda x: np.array(x, dtype=np.int64)  # noqa: E731
+    lay = _grid_layout(tuple(g.shape for g in gammas))
+    rows, cols = lay["rows"], lay["cols"]
     if not verts:
         z = np.zeros((0, 3))
-        e = np.zeros(0, np.int64)
-        return FarWake(np.zeros((3, 0)), e, e, e, np.zeros(0), e, z, z, np.zeros(0), e,
-                       np.zeros(0), e)
-    rows = ints([g.shape[0] for g in gammas])
-    cols = ints([g.shape[1] for g in gammas])
-    pts = np.concatenate([v.reshape(-1, 3) for v in verts])
-    vt = np.ascontiguousarray(pts.T)
-    sizes = (rows + 1) * (cols + 1)
-    off = ints(np.concatenate([[0], np.cumsum(sizes)[:-1]]))
-    gamma = np.ascontiguousarray(np.concatenate([g.reshape(-1) for g in gammas]))
-    goff = ints(np.concatenate([[0], np.cumsum(rows * cols)[:-1]]))
-    row_off = ints(np.concatenate([[0], np.cumsum(rows + 1)[:-1]]))
-    toff = ints(np.concatenate([[0], np.cumsum(cols)[:-1]]))
+        return FarWake(np.zeros((3, 0)), rows, rows, cols, np.zeros(0), rows, z, z,
+                       np.zeros(0), rows, np.zeros(0), rows)
+    vt = np.concatenate([v.reshape(-1, 3) for v in verts]).T.copy()
+    gamma = np.concatenate([g.reshape(-1) for g in gammas])
     tail = (np.zeros(int(cols.sum())) if tails is None
             else np.ascontiguousarray(np.concatenate(tails), dtype=np.float64))
-    n_vrows = int((rows + 1).sum())
+    n_vrows = lay["n_vrows"]
     lo, hi, ln = np.empty((n_vrows, 3)), np.empty((n_vrows, 3)), np.zeros(n_vrows)
-    _row_boxes(vt, off, rows, cols, row_off, lo, hi, ln)
-    return FarWake(vt, off, rows, cols, gamma, goff, lo, hi, ln, row_off, tail, toff)
+    _row_boxes(vt, lay["off"], rows, cols, lay["row_off"], lo, hi, ln)
+    return FarWake(vt, lay["off"], rows, cols, gamma, lay["goff"], lo, hi, ln, lay["row_off"],
+                   tail, lay["toff"])
+
+
+@lru_cache(maxsize=64)
+def _grid_layout(shapes: tuple) -> dict:
+    """Offsets of ring grids of (K, N) ``shapes`` in a :class:`FarWake` (read-only)."""
+    rows = np.array([k for k, _ in shapes], dtype=np.int64)
+    cols = np.array([n for _, n in shapes], dtype=np.int64)
+
+    def starts(sizes):
+        return np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+
+    out = dict(rows=rows, cols=cols, off=starts((rows + 1) * (cols + 1)),
+               goff=starts(rows * cols), row_off=starts(rows + 1), toff=starts(cols))
+    for a in out.values():
+        a.setflags(write=False)
+    out["n_vrows"] = int((rows + 1).sum())
+    return out
 
 
 def pack_far_wake(wakes) -> FarWake:

@@ -46,6 +46,9 @@ def _positive(name, value):
     return v
 
 
+_EYE = np.eye(3)
+
+
 class _Anchor:
     """The first solve of a time step with ``bound_solver="refined"``: the step id, the ring
     vertices (for the rigid fit of a later lattice), Γ and the right-hand side, the bound
@@ -58,10 +61,13 @@ class _Anchor:
         self.step, self.ref, self.gamma, self.rhs = step, ref, gamma, rhs
         self.v_bound, self.bvel, self.rot = v_bound, bvel, rot
 
-    def increment(self, dg):
-        """Bound velocity (nf, 3) at the force points of a change ``dg`` (nb,) of Γ, in this
-        lattice's frame."""
-        return (dg.astype(self.bvel.dtype) @ self.bvel).reshape(3, -1).T @ self.rot.T
+    def velocity(self, dg, rot=_EYE):
+        """Bound velocity (nf, 3) at the force points for Γ = this Γ + ``dg`` (nb,), on a
+        lattice moved rigidly by ``rot`` (3, 3) from this one."""
+        w = dg.astype(self.bvel.dtype) @ self.bvel
+        out = np.empty_like(self.v_bound)
+        _fastpath.rotated_sum(self.v_bound, rot, w, rot @ self.rot, out)
+        return out
 
 
 class UVLM:
@@ -378,7 +384,7 @@ class UVLM:
         if rot is not None:                 # an increment on the step's first solve
             dg = sysm.solve(sysm.cached_lu(lattice), rhs - a.rhs)
             gamma = a.gamma + dg
-            v_bound = (a.v_bound + a.increment(dg)) @ rot.T
+            v_bound = a.velocity(dg, rot)
         else:
             a = self._refine(lattice, rhs)
             self._anchor = a
@@ -427,7 +433,7 @@ class UVLM:
         bvel, rot = sysm.increment_matrix(lattice)
         a = _Anchor(self._step_id, RigidReference(g.ring_verts.T), gamma, rhs, v_bound, bvel,
                     rot)
-        a.v_bound = v_bound + a.increment(moved)
+        a.v_bound = a.velocity(moved)
         return a
 
     def _background_at(self, lattice, t):
