@@ -23,10 +23,13 @@ Columns (median of ``--repeat`` calls, BLAS pinned to one thread), all in ms:
 - FSI iter grad+AIC: in addition ``aic_reuse_tol = 2e-3``: the LU and bound velocity
   matrix of the step's first solve are reused for lattices within 2 mm of a rigid motion.
 - re-solve: an unchanged lattice solved again (all influence reused). Exact.
-- step defaults / FSI iter defaults: the coupled simulation's options
-  (``gustenv.sim.simulation.UVLM_DEFAULTS``: far wake in float32 with rows merged at opening
-  θ = 0.25, reused within 5 mm in a step; AIC reuse within 5 mm): ``step`` and a further
-  ``solve`` of a deformed lattice.
+- step direct / FSI iter direct: the coupled simulation's session-3 options
+  (``gustenv.sim.simulation.UVLM_DIRECT``: far wake in float32 with rows merged at opening
+  θ = 0.25, reused within 5 mm in a step; LU within 20 mm / 5e-3 rad, bound velocity matrix
+  within 5 mm of a rigid motion): ``step`` and a further ``solve`` of a deformed lattice.
+- step defaults / FSI iter defaults: the same with today's options
+  (``gustenv.sim.simulation.UVLM_DEFAULTS``: the "refined" bound solver — cached LU refined
+  against the bound rings evaluated in one float32 pass, later solves as increments).
 
 A second table times the per-sub-iteration bookkeeping of the HALE lattice: building the
 Lattice from vertex grids (5 Surface objects, validated) with three control deflections
@@ -45,7 +48,7 @@ single_core()
 import numpy as np  # noqa: E402  (after pinning the BLAS threads)
 
 from gustenv.aero import UVLM, Lattice, Surface  # noqa: E402
-from gustenv.sim.simulation import UVLM_DEFAULTS  # noqa: E402
+from gustenv.sim.simulation import UVLM_DEFAULTS, UVLM_DIRECT  # noqa: E402
 
 
 def _surface(name, root, tip, chord, m, n):
@@ -121,10 +124,10 @@ def bench(scale, wake_rows, repeat):
                     ("grad", dict(wake_reuse_tol=0.05, far_wake_gradient=True)),
                     ("grad_aic", dict(wake_reuse_tol=0.05, far_wake_gradient=True,
                                       aic_reuse_tol=2e-3)),
-                    ("fsi_def", UVLM_DEFAULTS)):
+                    ("fsi_dir", UVLM_DIRECT), ("fsi_def", UVLM_DEFAULTS)):
         s = _solver(lat, wake_rows, **kw)
         it = iter(bent)
-        if key in ("grad", "fsi_def"):
+        if key in ("grad", "fsi_dir", "fsi_def"):
             row["step_" + key] = _median_ms(lambda: s.step(next(it)), repeat)
         s.step(next(it))
         row[key] = _median_ms(lambda: s.solve(next(it)), repeat)
@@ -166,7 +169,8 @@ def main():
     cols = [("step rigid", "rigid"), ("step flex", "flex"), ("FSI iter", "fsi"),
             ("FSI iter 1 mm", "fsi_1mm"), ("step grad", "step_grad"),
             ("FSI iter grad", "grad"), ("FSI iter grad+AIC", "grad_aic"),
-            ("re-solve", "same"), ("step defaults", "step_fsi_def"),
+            ("re-solve", "same"), ("step direct", "step_fsi_dir"),
+            ("FSI iter direct", "fsi_dir"), ("step defaults", "step_fsi_def"),
             ("FSI iter defaults", "fsi_def")]
     print(f"{'bound':>6} {'wake':>6} " + " ".join(f"{c:>{max(len(c), 6)}}" for c, _ in cols)
           + "   [ms]")

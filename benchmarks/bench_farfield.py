@@ -44,7 +44,7 @@ def main():
     g = uvlm.lattice.geometry
     T = np.ascontiguousarray(g.targets)
     packs = {"far wake": ff.pack_far_wake(uvlm.wakes),
-             "lattice": ff.pack_lattice(g, uvlm.result.gamma, uvlm.wakes, "bound")}
+             "lattice": ff.pack_lattice(g, uvlm.result.gamma)}
     ref = dict(np.load(a.check)) if a.check else None
     rows, outs = [], {}
     for label, th, prec in CASES:

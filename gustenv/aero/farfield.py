@@ -41,7 +41,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["FarWake", "pack_far_wake", "pack_ring_grids", "pack_lattice", "lattice_layout",
-           "far_wake_velocity", "LATTICE_PARTS", "MAX_MERGE", "PRECISIONS"]
+           "far_wake_velocity", "MAX_MERGE", "PRECISIONS"]
 
 #: Most ring rows merged into one.
 MAX_MERGE = 16
@@ -121,112 +121,58 @@ def pack_far_wake(wakes) -> FarWake:
     return pack_ring_grids([w.vertices for w in live], [w.gamma for w in live])
 
 
-#: What :func:`pack_lattice` packs.
-LATTICE_PARTS = ("bound", "near", "bound+near")
-
-
 @lru_cache(maxsize=64)
-def lattice_layout(shapes: tuple, has_wake: tuple, part: str) -> dict:
-    """Index maps of :func:`pack_lattice` for surfaces of ``shapes`` ((M, N), ...) whose
-    wakes have rows (``has_wake``), built once per layout.
-
-    Returns a dict of read-only int64 arrays: ``v`` indexes the vertex source [ring vertices
-    (nvb); wake vertex rows 1 of the wakes with rows], ``g`` and ``t`` (ring circulations,
-    tails) index the circulation source [Γ (nb); Γ_wake,0 of the wakes with rows; 0], and
-    ``off, rows, cols, goff, row_off, toff`` lay out the grids as in :class:`FarWake`."""
-    if part not in LATTICE_PARTS:
-        raise ValueError(f"part must be one of {LATTICE_PARTS}; got {part!r}")
+def lattice_layout(shapes: tuple) -> dict:
+    """Index maps of :func:`pack_lattice` for surfaces of ``shapes`` ((M, N), ...), built
+    once per layout: ``v`` indexes the ring vertices (nvb), ``g`` the circulation source
+    [Γ (nb); 0], and ``off, rows, cols, goff, row_off, toff`` lay out the grids as in
+    :class:`FarWake` (read-only int64 arrays)."""
     nb = sum(m * n for m, n in shapes)
-    nvb = sum((m + 1) * (n + 1) for m, n in shapes)
-    zero = nb + sum(n for (m, n), h in zip(shapes, has_wake) if h)
-    vs, gs, ts, rows, cols = [], [], [], [], []
-    voff = goff = w1 = gw = 0
-    for (m, n), h in zip(shapes, has_wake):
+    vs, gs = [], []
+    voff = goff = 0
+    for m, n in shapes:
         ring = voff + np.arange((m + 1) * (n + 1)).reshape(m + 1, n + 1)
-        gam = goff + np.arange(m * n).reshape(m, n)
-        te = ring[m]
-        wrow = nvb + w1 + np.arange(n + 1)
-        gwake = nb + gw + np.arange(n)
-        zeros = np.full(n, zero)
-        if part == "near":
-            if h:
-                vs.append(np.stack([te, te, wrow]))
-                gs.append(np.stack([zeros, gwake]))
-                ts.append(gwake)
-        elif h and part == "bound+near":
-            vs.append(np.concatenate([ring[:1], ring, wrow[None]]))
-            gs.append(np.concatenate([zeros[None], gam, gwake[None]]))
-            ts.append(gwake)
-        else:
-            vs.append(np.concatenate([ring[:1], ring]))
-            gs.append(np.concatenate([zeros[None], gam]))
-            ts.append(zeros)
-        if len(gs) > len(rows):                    # a grid for this surface
-            rows.append(gs[-1].shape[0])
-            cols.append(n)
+        vs.append(np.concatenate([ring[:1], ring]))
+        gs.append(np.concatenate([np.full((1, n), nb),
+                                  goff + np.arange(m * n).reshape(m, n)]))
         voff += (m + 1) * (n + 1)
         goff += m * n
-        if h:
-            w1 += n + 1
-            gw += n
-    ints = lambda x: np.array(x, dtype=np.int64)  # noqa: E731
-    cat = lambda x: (np.concatenate([a.ravel() for a in x]).astype(np.int64)  # noqa: E731
-                     if x else np.zeros(0, np.int64))
-    rows, cols = ints(rows), ints(cols)
-    out = dict(v=cat(vs), g=cat(gs), t=cat(ts), rows=rows, cols=cols,
-               off=ints(np.concatenate([[0], np.cumsum((rows + 1) * (cols + 1))[:-1]])),
-               goff=ints(np.concatenate([[0], np.cumsum(rows * cols)[:-1]])),
-               row_off=ints(np.concatenate([[0], np.cumsum(rows + 1)[:-1]])),
-               toff=ints(np.concatenate([[0], np.cumsum(cols)[:-1]])))
-    for a in out.values():
+    out = dict(_grid_layout(tuple(g.shape for g in gs)))
+    out["v"] = np.concatenate([a.ravel() for a in vs]).astype(np.int64)
+    out["g"] = np.concatenate([a.ravel() for a in gs]).astype(np.int64)
+    for a in (out["v"], out["g"]):
         a.setflags(write=False)
     return out
 
 
-def pack_lattice(geometry, gamma, wakes, part: str = "bound") -> FarWake:
-    """Ring grids of a lattice for :func:`far_wake_velocity`, per surface (one gather with
-    the cached :func:`lattice_layout`):
-
-    - ``"bound"``: the bound rings (circulation ``gamma`` (nb,) [m²/s]) behind an unevaluated
-      zero row, closed on the trailing-edge ring line (``−Γ_TE``);
-    - ``"near"``: each wake's first row (``Γ_wake,0``): its spanwise segment on the
-      trailing-edge ring line of ``geometry`` and its sides, as :func:`gustenv.aero.nearfield.
-      pack_near`; its trailing side is left to the far wake (:func:`pack_far_wake`, which
-      carries ``Γ_1 − Γ_0`` there);
-    - ``"bound+near"``: both as one grid (the trailing-edge line carries ``Γ_wake,0 − Γ_TE``).
-
-    Evaluated with the far-wake kernel, the bound or first-row velocity at all solve targets
-    costs one blocked (optionally merged and float32) pass."""
-    has = tuple(w.rows > 0 for w in wakes)
-    lay = lattice_layout(geometry.shapes, has, part)
-    live = [w for w in wakes if w.rows > 0]
-    w1 = (np.concatenate([w.vertices[1] for w in live]) if live else np.zeros((0, 3)))
-    gsrc = np.concatenate([gamma] + [w.gamma[0] for w in live] + [_ZERO])
+def pack_lattice(geometry, gamma) -> FarWake:
+    """The bound rings of a lattice (``geometry``, circulations ``gamma`` (nb,) [m²/s]) as
+    ring grids for :func:`far_wake_velocity`: per surface, its ring vertices behind an
+    unevaluated zero row, closed on the trailing-edge ring line (``−Γ_TE``; the first wake
+    row, :func:`gustenv.aero.nearfield.pack_near`, carries ``+Γ_wake,0`` there). With the
+    far-wake kernel the bound velocity at all solve targets costs one blocked (optionally
+    merged and float32) pass. One gather with the cached :func:`lattice_layout`."""
+    lay = lattice_layout(geometry.shapes)
     rows, cols = lay["rows"], lay["cols"]
-    nv = lay["v"].shape[0]
-    verts = np.empty((3, nv))
-    n_vrows = int((rows + 1).sum())
+    verts = np.empty((3, lay["v"].shape[0]))
+    gam = np.empty(lay["g"].shape[0])
+    _gather_lattice(geometry.ring_verts, np.concatenate([gamma, _ZERO]), lay["v"], lay["g"],
+                    verts, gam)
+    n_vrows = lay["n_vrows"]
     lo, hi, ln = np.empty((n_vrows, 3)), np.empty((n_vrows, 3)), np.zeros(n_vrows)
-    gam, tail = np.empty(lay["g"].shape[0]), np.empty(lay["t"].shape[0])
-    _gather_lattice(geometry.ring_verts, w1, gsrc, lay["v"], lay["g"], lay["t"], verts, gam,
-                    tail)
     _row_boxes(verts, lay["off"], rows, cols, lay["row_off"], lo, hi, ln)
     return FarWake(verts, lay["off"], rows, cols, gam, lay["goff"], lo, hi, ln,
-                   lay["row_off"], tail, lay["toff"])
+                   lay["row_off"], np.zeros(int(cols.sum())), lay["toff"])
 
 
 @njit(**_OPTS)
-def _gather_lattice(ring_verts, w1, gsrc, vi, gi, ti, verts, gam, tail):
-    """verts[:, k] = [ring_verts | w1ᵀ][:, vi[k]], gam = gsrc[gi], tail = gsrc[ti]."""
-    nvb = ring_verts.shape[1]
+def _gather_lattice(ring_verts, gsrc, vi, gi, verts, gam):
+    """verts[:, k] = ring_verts[:, vi[k]], gam = gsrc[gi]."""
     for k in range(vi.shape[0]):
-        i = vi[k]
         for c in range(3):
-            verts[c, k] = ring_verts[c, i] if i < nvb else w1[i - nvb, c]
+            verts[c, k] = ring_verts[c, vi[k]]
     for k in range(gi.shape[0]):
         gam[k] = gsrc[gi[k]]
-    for k in range(ti.shape[0]):
-        tail[k] = gsrc[ti[k]]
 
 
 @njit(inline="always", **_OPTS)

@@ -401,7 +401,7 @@ class UVLM:
         ring line) at ``targets`` lying on surfaces ``surf``: one pass of the far-wake
         kernel."""
         g = lattice.geometry
-        pack = pack_lattice(g, gamma, self.wakes, "bound")
+        pack = pack_lattice(g, gamma)
         return far_wake_velocity(targets, surf, pack, core=self.core, rc=self.rc,
                                  opening=self.far_opening, precision=self.far_precision)
 
@@ -482,15 +482,10 @@ class UVLM:
         return v
 
     def _near_velocity_at(self, g):
-        """The first wake row's velocity (nt, 3) at the solve targets of geometry ``g``: the
-        grid kernel in double precision, the far-wake kernel in float32 with
-        ``far_wake_precision="single"``."""
-        if self.far_precision == "double":
-            return velocity_from_grids(np.ascontiguousarray(g.targets),
-                                       pack_near(g, self.wakes), self.core, rc=self.rc)
-        pack = pack_lattice(g, np.zeros(g.colloc.shape[0]), self.wakes, "near")
-        return far_wake_velocity(g.targets, g.target_surface, pack, core=self.core, rc=self.rc,
-                                 precision=self.far_precision)
+        """The first wake row's velocity (nt, 3) at the solve targets of geometry ``g``
+        (exact; the far-wake kernel in float32 is no faster for this one short row)."""
+        return velocity_from_grids(np.ascontiguousarray(g.targets), pack_near(g, self.wakes),
+                                   self.core, rc=self.rc)
 
     def _far_wake_velocity(self, targets, surf):
         c = self._far

@@ -145,14 +145,14 @@ def test_uvlm_far_wake_options_against_the_exact_solve():
         assert 0.0 < np.abs(ff - fe).max() <= 1e-4 * np.abs(fe).max()
 
 
-def test_lattice_packing_with_the_far_wake_equals_the_grid_kernels():
-    """:func:`pack_lattice` — the bound rings and each wake's first row (its trailing side
-    left to the far wake) as one grid, or the two apart — plus :func:`pack_far_wake` at θ = 0
-    in double precision equal the established split, the extended grid
-    (:func:`gustenv.aero.nearfield.pack_extended`) plus the "far" packing, to round-off at the
-    collocation and force points of a wing and tail after 6 steps (a wake with a shed
-    history); the "near" part alone equals :func:`~gustenv.aero.nearfield.pack_near`; with no
-    wake rows yet (an impulsive start), the bound rings alone, closed at the trailing edge."""
+def test_lattice_packing_with_the_wake_equals_the_grid_kernels():
+    """:func:`pack_lattice` (the bound rings, closed on the trailing-edge ring line) plus the
+    first wake row (:func:`gustenv.aero.nearfield.pack_near`) and :func:`pack_far_wake`, at
+    θ = 0 in double precision, equal the established split — the extended grid
+    (:func:`gustenv.aero.nearfield.pack_extended`: bound rings and first wake row) plus the
+    "far" packing — to round-off at the collocation and force points of a wing and tail
+    after 6 steps (a wake with a shed history), and with no wake rows yet (an impulsive
+    start: the bound rings alone)."""
     from gustenv.aero.farfield import pack_lattice
     from gustenv.aero.nearfield import pack_extended, pack_near
     lat = Lattice([rectangular_wing(8.0, 1.0, 4, 8),
@@ -167,14 +167,9 @@ def test_lattice_packing_with_the_far_wake_equals_the_grid_kernels():
         gam = res.gamma
         ref = velocity_from_grids(targets, pack_extended(g, s.wakes, gam), 1e-6)
         ref = velocity_from_grids(targets, wake_grids(s.wakes, "far"), 1e-6, out=ref)
-        far = pack_far_wake(s.wakes)
-        for parts in (("bound+near",), ("bound", "near")):
-            v = far_wake_velocity(targets, g.target_surface, far, core=1e-6)
-            for part in parts:
-                v = far_wake_velocity(targets, g.target_surface,
-                                      pack_lattice(g, gam, s.wakes, part), core=1e-6, out=v)
-            np.testing.assert_allclose(v, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
-        near = velocity_from_grids(targets, pack_near(g, s.wakes), 1e-6)
-        v = far_wake_velocity(targets, g.target_surface, pack_lattice(g, gam, s.wakes, "near"),
-                              core=1e-6)
-        np.testing.assert_allclose(v, near, rtol=0, atol=1e-12 * max(np.abs(near).max(), 1.0))
+        v = velocity_from_grids(targets, pack_near(g, s.wakes), 1e-6)
+        v = far_wake_velocity(targets, g.target_surface, pack_far_wake(s.wakes), core=1e-6,
+                              out=v)
+        v = far_wake_velocity(targets, g.target_surface, pack_lattice(g, gam), core=1e-6,
+                              out=v)
+        np.testing.assert_allclose(v, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
