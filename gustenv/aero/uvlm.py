@@ -374,8 +374,10 @@ class UVLM:
             v_near = self._near_velocity_at(g)
         else:
             v_near = self._near_wake_velocity(g)
-        rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel + v_far[:nc] + v_near[:nc],
-                         g.normals)
+        rhs = np.empty(nc)
+        v_all = np.zeros((g.seg_a.shape[0], 3))
+        _fastpath.rhs_and_force_velocity(vb, v_far, v_near, g.colloc_vel, g.normals,
+                                         g.force_vel, g.force_seg, rhs, v_all)
         sysm = self.system
         a = self._anchor
         rot = None
@@ -392,8 +394,7 @@ class UVLM:
         if not np.isfinite(gamma).all():
             i = int(np.argmax(~np.isfinite(gamma)))
             raise ValueError(f"non-finite circulation at {lattice.locate_panel(i)}")
-        v_all = np.zeros((g.seg_a.shape[0], 3))
-        v_all[g.force_seg] = vb[nc:] - g.force_vel + v_far[nc:] + v_near[nc:] + v_bound
+        v_all[g.force_seg] += v_bound
         return compute_loads(lattice, t, gamma, gamma_dot_fn(gamma), v_all, self.rho)
 
     def _bound_pass(self, lattice, gamma, targets, surf):

@@ -43,6 +43,29 @@ def _locate(q, n, periodic):
 
 
 @njit(cache=True)
+def _sample_line(points, x0, dx, nx, periodic, u0, v0, w0, u1, v1, w1, w0t, weight1, two,
+                 out):
+    """:func:`sample_grid` for a field that varies along x only (ny = nz = 1, linear): the
+    same arithmetic without the y, z loops (von Kármán and Kaimal lines)."""
+    for i in range(points.shape[0]):
+        a0, a1, fx = _locate((points[i, 0] - x0) / dx, nx, periodic)
+        if a0 < 0:
+            return 3 * i
+        g0 = 1.0 - fx
+        a = g0 * (u0[0, 0, a0] * w0t) + fx * (u0[0, 0, a1] * w0t)
+        b = g0 * (v0[0, 0, a0] * w0t) + fx * (v0[0, 0, a1] * w0t)
+        c = g0 * (w0[0, 0, a0] * w0t) + fx * (w0[0, 0, a1] * w0t)
+        if two:
+            a += g0 * (u1[0, 0, a0] * weight1) + fx * (u1[0, 0, a1] * weight1)
+            b += g0 * (v1[0, 0, a0] * weight1) + fx * (v1[0, 0, a1] * weight1)
+            c += g0 * (w1[0, 0, a0] * weight1) + fx * (w1[0, 0, a1] * weight1)
+        out[i, 0] = a
+        out[i, 1] = b
+        out[i, 2] = c
+    return -1
+
+
+@njit(cache=True)
 def sample_grid(points, shift, origin, spacing, shape, periodic, u0, v0, w0, u1, v1, w1,
                 weight1, nearest, out):
     """Interpolate a gridded field at points, blending two snapshots linearly in time.
@@ -77,6 +100,9 @@ def sample_grid(points, shift, origin, spacing, shape, periodic, u0, v0, w0, u1,
     nx, ny, nz = shape[0], shape[1], shape[2]
     w0t = 1.0 - weight1
     two = weight1 != 0.0
+    if ny == 1 and nz == 1 and not nearest:
+        return _sample_line(points, shift[0] + origin[0], spacing[0], nx, periodic[0], u0, v0,
+                            w0, u1, v1, w1, w0t, weight1, two, out)
     for i in range(points.shape[0]):
         qx = (points[i, 0] - shift[0] - origin[0]) / spacing[0]
         qy = (points[i, 1] - shift[1] - origin[1]) / spacing[1]

@@ -20,7 +20,7 @@ def as_points(points) -> np.ndarray:
         p = p[None, :]
     if p.ndim != 2 or p.shape[1] != 3:
         raise ValueError(f"points must have shape (n, 3) (x, y, z in frame G); got {p.shape}")
-    if not np.all(np.isfinite(p)):
+    if not np.isfinite(p.sum()) and not np.all(np.isfinite(p)):   # cheap test first
         bad = int(np.flatnonzero(~np.all(np.isfinite(p), axis=1))[0])
         raise ValueError(f"points[{bad}] = {p[bad].tolist()} is not finite")
     return np.ascontiguousarray(p)

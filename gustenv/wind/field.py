@@ -39,9 +39,17 @@ class _ArraySnapshots:
     def __init__(self, u, v, w):
         self.data = (u, v, w)
         self.reads = 0
+        self._views: OrderedDict[int, tuple] = OrderedDict()   # the two last asked for
 
     def get(self, i: int):
-        return tuple(np.ascontiguousarray(np.asarray(c[i]), dtype=np.float32) for c in self.data)
+        views = self._views.get(i)
+        if views is None:
+            views = tuple(np.ascontiguousarray(np.asarray(c[i]), dtype=np.float32)
+                          for c in self.data)
+            self._views[i] = views
+            if len(self._views) > 2:
+                self._views.popitem(last=False)
+        return views
 
 
 class _FileSnapshots:
