@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["kabsch_rotation", "rigid_reference", "rigid_fit", "force_points", "gather_grids", "max_displacement",
-           "moved_points", "rotated_sum", "rhs_and_force_velocity"]
+__all__ = ["kabsch_rotation", "rigid_reference", "rigid_fit", "force_points", "gather_grids",
+           "max_displacement", "moved_points", "rotated_sum", "rhs_and_force_velocity"]
 
 _OPTS = dict(cache=True, fastmath=False, error_model="numpy")
 

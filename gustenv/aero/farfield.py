@@ -325,8 +325,8 @@ def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, tail, toff, verts, core2,
     before it are those of the previous call): spanwise a -> a + 1 carries the difference
     of the mean circulations of the runs behind and ahead of vertex row rr[q] (ring row 0
     ahead of the first, the grid's ``tail`` behind the last), chordwise a -> a + N + 1 the
-    difference of run q's mean circulation across column j. ``mean`` (K + 2, N + 2) is kept for wake w
-    between calls."""
+    difference of run q's mean circulation across column j. ``mean`` (K + 2, N + 2) is kept
+    for wake w between calls."""
     n = cols[w]
     st = n + 1
     for q in range(q0, m + 2):      # mean row 0: ring row 0 (near wake); row m + 1: the tail

@@ -159,7 +159,7 @@ class UVLM:
         as ``aic_reuse_tol``, ``aic_normal_tol`` and ``velocity_reuse_tol`` allow.
         "refined": the step's first solve takes Γ₀ from the cached LU, whatever lattice it
         was factored for, then evaluates the bound rings (Γ₀) at all targets in one pass of
-        the far-wake kernel (rows merged at ``far_wake_opening``, double precision) — the
+        the far-wake kernel (rows merged at ``far_wake_opening``, in ``far_wake_precision``) — the
         exact normal-wash at the collocation points and the bound velocity at the force
         points — and corrects Γ by iterative refinement, ``Γ += LU⁻¹ (b − A Γ)``, until the
         correction is within ``refine_tol`` of max |Γ| (at most :data:`REFINE_PASSES`
@@ -181,7 +181,9 @@ class UVLM:
         it depends on the target's position only: with a tolerance [m], the step's first
         sample is kept at the targets that moved at most this since (error ≤ tol × the
         flow's gradient: 1 mm × 1 /s = 1e-3 m/s), the others are sampled afresh. None
-        (default): sampled at every solve.
+        (default): sampled at every solve. (On the HALE, 1 mm saves 0.4 ms per coupled step
+        but raises the root-moment error under random controls 0.106 → 0.125 N m, so the
+        coupled simulation leaves it off.)
     anchor_tol : float or None
         Largest rigid-fit residual [m] of a later solve's lattice from the step's first for
         a "refined" increment (default 1 mm; None: every solve is a first solve). Within an

@@ -11,10 +11,12 @@ are then deflected about their (deformed) hinge lines by :func:`gustenv.aero.con
 
 Surfaces that share a beam node with the same chord line (the tailplane halves at the fin's
 tip, the wings at the centre) share that station's vertices: after the deflections, vertices
-placed alike and moved by the same control input (or by none) are made equal again. Each half's flap turns about its own hinge line, and on a bent tailplane the
-two hinge lines are not exactly collinear, so the deflected root vertices would part by
-~1e-6 m — and two bound segments a micrometre apart, just outside the hard vortex core,
-induce 1e5 m/s on each other's midpoints.
+placed alike and moved by the same control input (or by none) are made equal again. Each
+half's flap turns about its own hinge line, and on a bent tailplane the two hinge lines are
+not exactly collinear, so the deflected root vertices would part by ~1e-6 m — and two bound
+segments a micrometre apart, just outside the hard vortex core, induce 1e5 m/s on each
+other's midpoints.
+
 Everything is in the frame of the given positions (G in flight, A in trim).
 """
 
