@@ -30,18 +30,33 @@ def kabsch_rotation(h):
     return v @ u.T
 
 
+@njit(inline="always", **_OPTS)
+def _centroid(verts):
+    """Mean (3,) of the points ``verts`` (n, 3)."""
+    c = np.zeros(3)
+    for i in range(verts.shape[0]):
+        for x in range(3):
+            c[x] += verts[i, x]
+    return c / verts.shape[0]
+
+
+@njit(inline="always", **_OPTS)
+def _distance(verts, a, b):
+    """|verts[a] − verts[b]|."""
+    s = 0.0
+    for x in range(3):
+        e = verts[a, x] - verts[b, x]
+        s += e * e
+    return np.sqrt(s)
+
+
 @njit(**_OPTS)
 def rigid_reference(verts, probe):
     """(y, r, extent, d) of vertices ``verts`` (n, 3) [m] for :func:`rigid_fit`: centred
     vertices y, their distances r from the centroid, the largest |coordinate| of y, and the
     distances d between the ``probe`` vertices."""
     n = verts.shape[0]
-    c = np.zeros(3)
-    for i in range(n):
-        for x in range(3):
-            c[x] += verts[i, x]
-    for x in range(3):
-        c[x] /= n
+    c = _centroid(verts)
     y = np.empty((n, 3))
     r = np.empty(n)
     extent = 0.0
@@ -57,11 +72,7 @@ def rigid_reference(verts, probe):
     d = np.empty((k, k))
     for a in range(k):
         for b in range(k):
-            s = 0.0
-            for x in range(3):
-                e = verts[probe[a], x] - verts[probe[b], x]
-                s += e * e
-            d[a, b] = np.sqrt(s)
+            d[a, b] = _distance(verts, probe[a], probe[b])
     return y, r, extent, d
 
 
@@ -77,18 +88,9 @@ def rigid_fit(verts, probe, probe_d, ref, ref_r, tol):
     rot = np.eye(3)
     for a in range(k):
         for b in range(k):
-            d = 0.0
-            for x in range(3):
-                e = verts[probe[a], x] - verts[probe[b], x]
-                d += e * e
-            if abs(np.sqrt(d) - probe_d[a, b]) > tol:
+            if abs(_distance(verts, probe[a], probe[b]) - probe_d[a, b]) > tol:
                 return np.inf, rot
-    c = np.zeros(3)
-    for i in range(n):
-        for x in range(3):
-            c[x] += verts[i, x]
-    for x in range(3):
-        c[x] /= n
+    c = _centroid(verts)
     h = np.zeros((3, 3))
     for i in range(n):
         r2 = 0.0
