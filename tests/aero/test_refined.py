@@ -104,3 +104,38 @@ def test_bad_options():
             UVLM(lat, dt=0.1, bound_solver="refined", refine_tol=bad)
     with pytest.raises(ValueError, match="velocity_reuse_tol"):
         UVLM(lat, dt=0.1, bound_solver="refined", velocity_reuse_tol=-1.0)
+
+
+def test_background_reuse_samples_only_the_moved_points():
+    """``background_reuse_tol``: within a step the first solve samples the background at
+    every target; a sub-iteration whose targets all moved less than the tolerance samples
+    nothing, one where some moved further samples exactly those. In a uniform flow the reuse
+    is exact: loads equal those of sampling every solve to round-off."""
+    calls = []
+    flow = uniform_flow([1.0, 0.0, 0.08])
+
+    def counted(p, t):
+        calls.append(p.shape[0])
+        return flow(p, t)
+
+    lat = _lattice()
+    runs = {}
+    for tol in (None, 1e-3):
+        s = UVLM(lat, dt=0.25, background=counted, wake_rows=10, bound_solver="refined",
+                 background_reuse_tol=tol)
+        s.initialise(mode="impulsive")
+        s.step(_bent(lat, 2e-3))
+        s.advance()
+        calls.clear()
+        out = [s.solve(_bent(lat, z)) for z in (4e-3, 4.05e-3, 4.5e-3)]
+        runs[tol] = (out, list(calls))
+    nt = lat.geometry.targets.shape[0]
+    assert runs[None][1] == [nt, nt, nt]
+    targets = [_bent(lat, z).geometry.targets for z in (4e-3, 4.5e-3)]
+    moved = int((np.abs(targets[1] - targets[0]).max(axis=1) > 1e-3).sum())
+    assert 0 < moved < nt
+    assert runs[1e-3][1] == [nt, moved]
+    for a, b in zip(*(runs[k][0] for k in (1e-3, None))):
+        _close(a, b, 1e-12)
+    with pytest.raises(ValueError, match="background_reuse_tol"):
+        UVLM(lat, dt=0.1, background_reuse_tol=-1e-3)

@@ -160,3 +160,40 @@ def test_overlapping_controls_still_rejected():
         apply_controls(lat, [a, b], {"a": 0.1, "b": (0.1, 0.5)})
     out = apply_controls(lat, [a, c], {"a": 0.1, "c": -0.1})
     assert out.surfaces[0].vertices[-1, 0, 2] < 0 < out.surfaces[0].vertices[-1, 6, 2]
+
+
+def test_refined_glue_kernels_equal_numpy():
+    """The numba glue of a refined solve equals the NumPy expressions it replaces: the
+    right-hand side −(v_bg − v_body + v_far + v_near)·n and the known force-point velocities
+    scattered to their segments; the rigid reference (centred vertices, radii, extent, probe
+    distances); the anchored bound velocity R v₀ + M w (w coordinate-major) — to 1e-12."""
+    from gustenv.aero import _fastpath
+    rng = np.random.default_rng(9)
+    nc, nf, ns = 7, 11, 20
+    vb, vfar, vnear = (rng.standard_normal((nc + nf, 3)) for _ in range(3))
+    cvel, normals = rng.standard_normal((nc, 3)), rng.standard_normal((nc, 3))
+    fvel = rng.standard_normal((nf, 3))
+    seg = rng.permutation(ns)[:nf].astype(np.int64)
+    rhs, v_all = np.empty(nc), np.zeros((ns, 3))
+    _fastpath.rhs_and_force_velocity(vb, vfar, vnear, cvel, normals, fvel, seg, rhs, v_all)
+    tot = vb + vfar + vnear
+    np.testing.assert_allclose(rhs, -np.einsum("ij,ij->i", tot[:nc] - cvel, normals),
+                               rtol=0, atol=1e-12)
+    ref = np.zeros((ns, 3))
+    ref[seg] = tot[nc:] - fvel
+    np.testing.assert_allclose(v_all, ref, rtol=0, atol=1e-12)
+    verts = rng.standard_normal((30, 3)) + [100.0, -5.0, 3.0]
+    probe = np.array([0, 7, 29], dtype=np.int64)
+    y, r, extent, d = _fastpath.rigid_reference(verts, probe)
+    yc = verts - verts.mean(axis=0)
+    np.testing.assert_allclose(y, yc, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(r, np.linalg.norm(yc, axis=1), rtol=0, atol=1e-12)
+    assert extent == pytest.approx(np.abs(yc).max(), abs=1e-12)
+    np.testing.assert_allclose(d, np.linalg.norm(verts[probe][:, None] - verts[probe][None],
+                                                 axis=2), rtol=0, atol=1e-12)
+    v0, w = rng.standard_normal((nf, 3)), rng.standard_normal(3 * nf).astype(np.float32)
+    rot, m = kabsch_rotation(rng.standard_normal((3, 3))), rng.standard_normal((3, 3))
+    out = np.empty((nf, 3))
+    _fastpath.rotated_sum(v0, rot, w, m, out)
+    np.testing.assert_allclose(out, v0 @ rot.T + w.astype(float).reshape(3, -1).T @ m.T,
+                               rtol=0, atol=1e-12)

@@ -206,3 +206,31 @@ def test_xdmf_sidecar_describes_every_snapshot(field_file):
     np.testing.assert_allclose(list(map(float, geo[1])), [Z[1] - Z[0], Y[1] - Y[0], X[1] - X[0]])
     slab = grids[2].find("Attribute/DataItem/DataItem").text.split()
     assert slab[:4] == ["2", "0", "0", "0"] and slab[-3:] == [str(Z.size), str(Y.size), str(X.size)]
+
+
+@pytest.mark.parametrize("periodic", [True, False])
+def test_x_only_field_matches_numpy_interpolation(periodic):
+    """A field that varies along x only (ny = nz = 1: the von Kármán and Kaimal lines, which
+    take a kernel path without the y, z loops) equals ``np.interp`` along x blended linearly
+    between two snapshots, at any y, z, with x wrapping when periodic; a point beyond a
+    non-periodic x end is refused by name as before."""
+    rng = np.random.default_rng(11)
+    x = np.arange(40) * 0.5
+    data = [rng.standard_normal((2, 1, 1, x.size)).astype(np.float32) for _ in range(3)]
+    fld = GridField(x, [0.0], [0.0], [0.0, 1.0], *data, periodic=(periodic, False, False))
+    lo, hi = (-30.0, 50.0) if periodic else (0.0, x[-1])
+    p = np.column_stack([rng.uniform(lo, hi, 200), rng.uniform(-5, 5, 200),
+                         rng.uniform(0, 9, 200)])
+    t = 0.3
+    period = x.size * 0.5
+    xs = np.append(x, period) if periodic else x
+    q = np.mod(p[:, 0], period) if periodic else p[:, 0]
+    ref = np.column_stack([
+        (1 - t) * np.interp(q, xs, np.append(d[0, 0, 0], d[0, 0, 0, 0]) if periodic
+                            else d[0, 0, 0])
+        + t * np.interp(q, xs, np.append(d[1, 0, 0], d[1, 0, 0, 0]) if periodic
+                        else d[1, 0, 0]) for d in data])
+    np.testing.assert_allclose(fld.velocity(p, t), ref, rtol=0, atol=2e-6)
+    if not periodic:
+        with pytest.raises(FieldBoundsError, match="along x"):
+            fld.velocity(np.array([[x[-1] + 1.0, 0.0, 0.0]]), t)
