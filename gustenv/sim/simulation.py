@@ -144,8 +144,9 @@ class Simulation:
         to its own Newton tolerance at every FSI iteration (the classic partitioned scheme).
     uvlm_options : dict, optional
         Extra keyword arguments of :class:`gustenv.aero.UVLM` (e.g. ``smooth_core``), on top
-        of :data:`UVLM_DEFAULTS` (far-wake and AIC reuse within a step, distant wakes
-        coarsened; pass :data:`UVLM_EXACT` for exact solves).
+        of :data:`UVLM_DEFAULTS` (refined bound solves, far wake and first wake row reused
+        within a step, distant wake rows merged, float32 far field; pass
+        :data:`UVLM_DIRECT` for the previous defaults, :data:`UVLM_EXACT` for exact solves).
     """
 
     def __init__(self, model: CoupledModel | str = "flexible", wind: WindField | None = None,
