@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["kabsch_rotation", "rigid_reference", "rigid_fit", "force_points", "gather_grids",
-           "max_displacement", "moved_points", "rotated_sum", "rhs_and_force_velocity"]
+           "max_displacement", "moved_points", "rotated_sum", "known_rhs", "force_velocity"]
 
 _OPTS = dict(cache=True, fastmath=False, error_model="numpy")
 
@@ -187,19 +187,23 @@ def rotated_sum(v0, rot, w, m, out):
 
 
 @njit(**_OPTS)
-def rhs_and_force_velocity(vb, v_far, v_near, colloc_vel, normals, force_vel, force_seg, rhs,
-                           v_all):
-    """The known parts of a solve at its targets (collocation points, then force points):
-    ``rhs[c] = −(vb − v_body + v_far + v_near)·n`` at collocation point c, and ``v_all``
-    (ns, 3) += ``vb − v_body + v_far + v_near`` at force point f, in row ``force_seg[f]``
-    (its segment) [m/s]."""
-    nc = rhs.shape[0]
-    for c in range(nc):
+def known_rhs(vb, v_far, v_near, colloc_vel, normals, rhs):
+    """``rhs[c] = −(vb − v_body + v_far + v_near)·n`` at the collocation points c < nc (the
+    first nc solve targets) [m/s]."""
+    for c in range(rhs.shape[0]):
         s = 0.0
         for x in range(3):
             s += (vb[c, x] - colloc_vel[c, x] + v_far[c, x] + v_near[c, x]) * normals[c, x]
         rhs[c] = -s
+
+
+@njit(**_OPTS)
+def force_velocity(vb, v_far, v_near, v_bound, force_vel, force_seg, nc, v_all):
+    """``v_all`` (ns, 3) [m/s]: at the segment ``force_seg[f]`` of force point f (solve target
+    nc + f), ``vb − v_body + v_far + v_near + v_bound``; zero at the other segments."""
+    v_all[:] = 0.0
     for f in range(force_seg.shape[0]):
         t = nc + f
         for x in range(3):
-            v_all[force_seg[f], x] += vb[t, x] - force_vel[f, x] + v_far[t, x] + v_near[t, x]
+            v_all[force_seg[f], x] = (vb[t, x] - force_vel[f, x] + v_far[t, x] + v_near[t, x]
+                                      + v_bound[f, x])

@@ -377,9 +377,7 @@ class UVLM:
         else:
             v_near = self._near_wake_velocity(g)
         rhs = np.empty(nc)
-        v_all = np.zeros((g.seg_a.shape[0], 3))
-        _fastpath.rhs_and_force_velocity(vb, v_far, v_near, g.colloc_vel, g.normals,
-                                         g.force_vel, g.force_seg, rhs, v_all)
+        _fastpath.known_rhs(vb, v_far, v_near, g.colloc_vel, g.normals, rhs)
         sysm = self.system
         a = self._anchor
         rot = None
@@ -396,7 +394,8 @@ class UVLM:
         if not np.isfinite(gamma).all():
             i = int(np.argmax(~np.isfinite(gamma)))
             raise ValueError(f"non-finite circulation at {lattice.locate_panel(i)}")
-        v_all[g.force_seg] += v_bound
+        v_all = np.empty((g.seg_a.shape[0], 3))
+        _fastpath.force_velocity(vb, v_far, v_near, v_bound, g.force_vel, g.force_seg, nc, v_all)
         return compute_loads(lattice, t, gamma, gamma_dot_fn(gamma), v_all, self.rho)
 
     def _bound_pass(self, lattice, gamma, targets, surf):

@@ -174,13 +174,15 @@ def test_refined_glue_kernels_equal_numpy():
     cvel, normals = rng.standard_normal((nc, 3)), rng.standard_normal((nc, 3))
     fvel = rng.standard_normal((nf, 3))
     seg = rng.permutation(ns)[:nf].astype(np.int64)
-    rhs, v_all = np.empty(nc), np.zeros((ns, 3))
-    _fastpath.rhs_and_force_velocity(vb, vfar, vnear, cvel, normals, fvel, seg, rhs, v_all)
+    vbound = rng.standard_normal((nf, 3))
+    rhs, v_all = np.empty(nc), np.full((ns, 3), np.nan)
+    _fastpath.known_rhs(vb, vfar, vnear, cvel, normals, rhs)
+    _fastpath.force_velocity(vb, vfar, vnear, vbound, fvel, seg, nc, v_all)
     tot = vb + vfar + vnear
     np.testing.assert_allclose(rhs, -np.einsum("ij,ij->i", tot[:nc] - cvel, normals),
                                rtol=0, atol=1e-12)
     ref = np.zeros((ns, 3))
-    ref[seg] = tot[nc:] - fvel
+    ref[seg] = tot[nc:] - fvel + vbound
     np.testing.assert_allclose(v_all, ref, rtol=0, atol=1e-12)
     verts = rng.standard_normal((30, 3)) + [100.0, -5.0, 3.0]
     probe = np.array([0, 7, 29], dtype=np.int64)
