@@ -18,13 +18,14 @@ from __future__ import annotations
 import numpy as np
 
 from gustenv.aero.background import Background, PointBlock
-from gustenv.aero.circulation import (BoundSystem, RigidReference, segment_gamma,
-                                      velocity_from_segments, wake_strip_segments)
+from gustenv.aero.circulation import (BoundSystem, segment_gamma, velocity_from_segments,
+                                      wake_strip_segments)
 from gustenv.aero.farfield import PRECISIONS, far_wake_velocity, pack_far_wake, pack_lattice
 from gustenv.aero.forces import AeroResult, compute_loads
 from gustenv.aero import _fastpath, _kernels
 from gustenv.aero.lattice import Lattice
 from gustenv.aero.nearfield import pack_extended, pack_near
+from gustenv.aero.refined import RefinedBound
 from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
 
 __all__ = ["UVLM"]
@@ -35,39 +36,11 @@ HORSESHOE_FACTOR = 1e6
 #: Bound solvers of an unsteady solve (see :class:`UVLM`).
 BOUND_SOLVERS = ("direct", "refined")
 
-#: Refinement passes of a "refined" first solve before the AIC is factored afresh.
-REFINE_PASSES = 3
-
-
 def _positive(name, value):
     v = float(value)
     if not np.isfinite(v) or v <= 0:
         raise ValueError(f"{name} must be finite and > 0; got {value!r}")
     return v
-
-
-_EYE = np.eye(3)
-
-
-class _Anchor:
-    """The first solve of a time step with ``bound_solver="refined"``: the step id, the ring
-    vertices (for the rigid fit of a later lattice), Γ and the right-hand side, the bound
-    velocity at the force points (G), and the velocity matrix for increments with the
-    rotation from its frame to this lattice's."""
-
-    __slots__ = ("step", "ref", "gamma", "rhs", "v_bound", "bvel", "rot")
-
-    def __init__(self, step, ref, gamma, rhs, v_bound, bvel, rot):
-        self.step, self.ref, self.gamma, self.rhs = step, ref, gamma, rhs
-        self.v_bound, self.bvel, self.rot = v_bound, bvel, rot
-
-    def velocity(self, dg, rot=_EYE):
-        """Bound velocity (nf, 3) at the force points for Γ = this Γ + ``dg`` (nb,), on a
-        lattice moved rigidly by ``rot`` (3, 3) from this one."""
-        w = dg.astype(self.bvel.dtype) @ self.bvel
-        out = np.empty_like(self.v_bound)
-        _fastpath.rotated_sum(self.v_bound, rot, w, rot @ self.rot, out)
-        return out
 
 
 class UVLM:
@@ -157,17 +130,16 @@ class UVLM:
         How an unsteady solve finds Γ and the bound velocity at the force points.
         "direct" (default): an LU and a bound velocity matrix of the current lattice, reused
         as ``aic_reuse_tol``, ``aic_normal_tol`` and ``velocity_reuse_tol`` allow.
-        "refined": the step's first solve takes Γ₀ from the cached LU, whatever lattice it
-        was factored for, then evaluates the bound rings (Γ₀) at all targets in one pass of
-        the far-wake kernel (rows merged at ``far_wake_opening``, in ``far_wake_precision``) — the
-        exact normal-wash at the collocation points and the bound velocity at the force
-        points — and corrects Γ by iterative refinement, ``Γ += LU⁻¹ (b − A Γ)``, until the
-        correction is within ``refine_tol`` of max |Γ| (at most :data:`REFINE_PASSES`
-        passes, else the AIC is factored afresh). The AIC changes little as a lattice bends
-        (on the HALE in turbulence an LU 80 steps old is within 2e-5 of the current
-        solution, one pass within 3e-10; under deflected controls 2e-3 and 4e-5), so
-        factorisations become rare. Later solves of the step whose lattice is within
-        ``anchor_tol`` of a rigid motion of the first one's are increments on it:
+        "refined" (:mod:`gustenv.aero.refined`): the step's first solve takes Γ₀ from the
+        cached LU, whatever lattice it was factored for, evaluates the bound rings (Γ₀) at
+        all targets in one pass of the far-wake kernel (rows merged at
+        ``far_wake_opening``, in ``far_wake_precision``) — the exact normal-wash at the
+        collocation points and the bound velocity at the force points — and corrects Γ by
+        iterative refinement, ``Γ += LU⁻¹ (b − A Γ)``, until the correction is within
+        ``refine_tol`` of max |Γ| (else, after three passes, the AIC is factored afresh).
+        The AIC changes little as a lattice bends or its controls move, so factorisations
+        become rare (none in 100 HALE steps). Later solves of the step whose lattice is
+        within ``anchor_tol`` of a rigid motion of the first one's are increments on it:
         ``ΔΓ = LU⁻¹ Δb``, and the bound velocity is the first solve's, rotated, plus a
         velocity matrix times ΔΓ (a float32 matrix kept within ``velocity_reuse_tol`` of a
         rigid motion of the lattice it was built for: it only multiplies changes of Γ).
@@ -221,18 +193,18 @@ class UVLM:
             raise ValueError(f"bound_solver must be one of {BOUND_SOLVERS}; got "
                              f"{bound_solver!r}")
         self.refined = bound_solver == "refined"
+        self._refined = None
         if self.refined:
-            self.refine_tol = _positive("refine_tol", refine_tol)
             if anchor_tol is not None and not float(anchor_tol) >= 0.0:
                 raise ValueError(f"anchor_tol must be >= 0 [m] or None; got {anchor_tol!r}")
-            self.anchor_tol = None if anchor_tol is None else float(anchor_tol)
             self.system = BoundSystem(self.core, None, self.rc, 0,
                                       increment_tol=velocity_reuse_tol)
+            self._refined = RefinedBound(self.system, _positive("refine_tol", refine_tol),
+                                         None if anchor_tol is None else float(anchor_tol))
         else:
             self.system = BoundSystem(self.core, aic_reuse_tol, self.rc, lu_refinement,
                                       velocity_tol=velocity_reuse_tol,
                                       normal_tol=aic_normal_tol)
-        self._anchor = None          # a refined step's first solve (see _solve_refined)
         if background_reuse_tol is not None and not float(background_reuse_tol) >= 0.0:
             raise ValueError(f"background_reuse_tol must be >= 0 [m] or None; got "
                              f"{background_reuse_tol!r}")
@@ -378,19 +350,9 @@ class UVLM:
             v_near = self._near_wake_velocity(g)
         rhs = np.empty(nc)
         _fastpath.known_rhs(vb, v_far, v_near, g.colloc_vel, g.normals, rhs)
-        sysm = self.system
-        a = self._anchor
-        rot = None
-        if a is not None and a.step == self._step_id and self.anchor_tol is not None:
-            rot = a.ref.match(g.ring_verts.T, self.anchor_tol)
-        if rot is not None:                 # an increment on the step's first solve
-            dg = sysm.solve(sysm.cached_lu(lattice), rhs - a.rhs)
-            gamma = a.gamma + dg
-            v_bound = a.velocity(dg, rot)
-        else:
-            a = self._refine(lattice, rhs)
-            self._anchor = a
-            gamma, v_bound = a.gamma, a.v_bound
+        gamma, v_bound = self._refined.solve(
+            lattice, rhs, self._step_id,
+            lambda gam, pts, surf: self._bound_pass(lattice, gam, pts, surf))
         if not np.isfinite(gamma).all():
             i = int(np.argmax(~np.isfinite(gamma)))
             raise ValueError(f"non-finite circulation at {lattice.locate_panel(i)}")
@@ -406,37 +368,6 @@ class UVLM:
         pack = pack_lattice(g, gamma)
         return far_wake_velocity(targets, surf, pack, core=self.core, rc=self.rc,
                                  opening=self.far_opening, precision=self.far_precision)
-
-    def _refine(self, lattice, rhs):
-        """The first solve of a step: Γ solving A Γ = rhs for ``lattice`` from the cached LU
-        by iterative refinement against the exact bound normal-wash, and the bound velocity
-        at the force points for it, as an :class:`_Anchor`."""
-        g = lattice.geometry
-        nc = g.colloc.shape[0]
-        sysm = self.system
-        lu = sysm.cached_lu(lattice)
-        gamma = sysm.solve(lu, rhs)
-        u = self._bound_pass(lattice, gamma, g.targets, g.target_surface)
-        u_c, v_bound = u[:nc], u[nc:]
-        moved = np.zeros_like(gamma)         # Γ's change since v_bound was evaluated
-        for k in range(REFINE_PASSES + 1):
-            if k == REFINE_PASSES:           # not converging: factor this lattice's AIC
-                gamma = sysm.solve(sysm.refactor(lattice), rhs)
-                v_bound = self._bound_pass(lattice, gamma, g.force_points,
-                                           g.target_surface[nc:])
-                moved[:] = 0.0
-                break
-            dg = sysm.solve(lu, rhs - np.einsum("ij,ij->i", u_c, g.normals))
-            gamma = gamma + dg
-            moved += dg
-            if np.abs(dg).max() <= self.refine_tol * np.abs(gamma).max():
-                break
-            u_c = self._bound_pass(lattice, gamma, g.colloc, g.target_surface[:nc])
-        bvel, rot = sysm.increment_matrix(lattice)
-        a = _Anchor(self._step_id, RigidReference(g.ring_verts.T), gamma, rhs, v_bound, bvel,
-                    rot)
-        a.v_bound = a.velocity(moved)
-        return a
 
     def _background_at(self, lattice, t):
         """Background velocity (nt, 3) at the solve targets at time ``t``; within a time step
