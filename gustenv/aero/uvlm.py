@@ -192,9 +192,8 @@ class UVLM:
         if bound_solver not in BOUND_SOLVERS:
             raise ValueError(f"bound_solver must be one of {BOUND_SOLVERS}; got "
                              f"{bound_solver!r}")
-        self.refined = bound_solver == "refined"
-        self._refined = None
-        if self.refined:
+        self._refined = None         # RefinedBound with bound_solver="refined"
+        if bound_solver == "refined":
             if anchor_tol is not None and not float(anchor_tol) >= 0.0:
                 raise ValueError(f"anchor_tol must be >= 0 [m] or None; got {anchor_tol!r}")
             self.system = BoundSystem(self.core, None, self.rc, 0,
@@ -283,7 +282,7 @@ class UVLM:
         return out
 
     def _solve(self, lattice, t, strip, wake_segs, gamma_dot_fn):
-        if self.refined and wake_segs is None:
+        if self._refined is not None and wake_segs is None:
             return self._solve_refined(lattice, t, gamma_dot_fn)
         g = lattice.geometry
         nc = g.colloc.shape[0]
