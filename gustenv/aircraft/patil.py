@@ -3,7 +3,7 @@
 Semispan 16 m, chord 1 m, elastic axis and centre of gravity at 50 % chord, GJ 1e4 N m²,
 flapwise EI 2e4 N m², chordwise EI 4e6 N m², 0.75 kg/m, torsional inertia 0.1 kg m. The axial
 and shear stiffnesses are not given; 1e9 N makes the beam effectively inextensible and
-shear-rigid. Clamped at the root (benchmarks.md items 6 and 17).
+shear-rigid. Clamped at the root (docs/verification.md items 6 and 17).
 """
 
 from __future__ import annotations

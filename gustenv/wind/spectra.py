@@ -4,7 +4,7 @@ All PSDs here are **one-sided, per hertz**: ``integral_0^inf S(f) df = sigma**2`
 
 The seed paper writes the von Kármán PSDs as functions of f but with the normalisation of a
 density in angular frequency (they integrate to sigma^2 over omega = 2 pi f). The per-hertz
-form used here is ``2 pi`` times the paper's expression (benchmarks.md item 19).
+form used here is ``2 pi`` times the paper's expression (docs/verification.md item 19).
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 A record of ``n`` samples at ``dt`` is periodic with period ``T = n dt`` and carries the
 frequencies ``f_k = k / T``, k = 1 … n/2 − 1 (the mean and the Nyquist term are left out, so
 the variance of a record is exactly ``sum_k S(f_k) df`` for a random-phase synthesis: the
-"band-limited integral" that statistical tests compare with, benchmarks.md item 21).
+"band-limited integral" that statistical tests compare with, docs/verification.md item 21).
 """
 
 from __future__ import annotations

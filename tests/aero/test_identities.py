@@ -1,4 +1,4 @@
-"""Identities of the UVLM: benchmarks.md item 16 (steady limit, Galilean invariance, frame
+"""Identities of the UVLM: docs/verification.md item 16 (steady limit, Galilean invariance, frame
 rotation), plus load bookkeeping (station lumping conserves totals)."""
 
 import numpy as np
@@ -16,7 +16,7 @@ def _pitched_wing(alpha=0.05, m=4, n=8, span=4.0):
 
 
 def test_impulsive_start_converges_to_steady_vlm():
-    """benchmarks.md item 16: a long impulsive start converges to the steady VLM with the
+    """docs/verification.md item 16: a long impulsive start converges to the steady VLM with the
     same (straight, 40-row) wake: force within 2e-4 relative (measured 2.7e-7 after 100
     steps, 4e-13 after 200)."""
     lat = _pitched_wing()
@@ -32,7 +32,7 @@ def test_impulsive_start_converges_to_steady_vlm():
 
 
 def test_galilean_invariance():
-    """benchmarks.md item 16: a wing moving at −U through still air equals a fixed wing in a
+    """docs/verification.md item 16: a wing moving at −U through still air equals a fixed wing in a
     U stream, step by step from an impulsive start (1e-10 relative)."""
     lat = _pitched_wing()
     dt, u = 0.25, np.array([1.0, 0.0, 0.3])
@@ -54,7 +54,7 @@ def test_galilean_invariance():
 
 
 def test_frame_rotation():
-    """benchmarks.md item 16: rotating the lattice and the flow by R rotates every force by R
+    """docs/verification.md item 16: rotating the lattice and the flow by R rotates every force by R
     (steady and unsteady, 1e-10 relative); moments about rotated points rotate too."""
     rng = np.random.default_rng(3)
     q, _ = np.linalg.qr(rng.standard_normal((3, 3)))

@@ -1,4 +1,4 @@
-"""Steady vortex-lattice verification: benchmarks.md items 10, 11 and 12."""
+"""Steady vortex-lattice verification: docs/verification.md items 10, 11 and 12."""
 
 import numpy as np
 import pytest
@@ -19,7 +19,7 @@ def _coefficients(lattice, area, rho=1.225):
 
 
 def test_2d_limit_lift_slope_and_centre_of_pressure():
-    """benchmarks.md item 10: AR 1e4 flat plate at α = 1°: CL = 2πα within 1 % (measured
+    """docs/verification.md item 10: AR 1e4 flat plate at α = 1°: CL = 2πα within 1 % (measured
     0.9999 × 2π sin α) and centre of pressure at c/4 (thin-aerofoil theory)."""
     span = 1e4
     res, cl, _ = _coefficients(Lattice([rectangular_wing(span, 1.0, 8, 1)]), span)
@@ -30,7 +30,7 @@ def test_2d_limit_lift_slope_and_centre_of_pressure():
 
 
 def test_bertin_cummings_example_7_2():
-    """benchmarks.md item 11: Bertin & Cummings, Aerodynamics for Engineers, Ex. 7.2: AR 5,
+    """docs/verification.md item 11: Bertin & Cummings, Aerodynamics for Engineers, Ex. 7.2: AR 5,
     taper 1, 45° sweep, 1 × 4 horseshoes per semispan: CL_α = 3.443 /rad (0.5 % for rings;
     measured 3.4441)."""
     y = np.linspace(-2.5, 2.5, 9)
@@ -55,7 +55,7 @@ def _elliptic(aspect_ratio, m, n):
 
 @pytest.mark.parametrize("aspect_ratio, cl_alpha", [(4, 3.735), (8, 4.794), (16, 5.493)])
 def test_elliptic_plate_lift_slope_and_oswald(aspect_ratio, cl_alpha):
-    """benchmarks.md item 12: elliptic flat plate, converged lattice: CL_α = 3.735 (AR 4),
+    """docs/verification.md item 12: elliptic flat plate, converged lattice: CL_α = 3.735 (AR 4),
     4.794 (AR 8), 5.493 (AR 16) /rad ±1 % (measured 3.7321, 4.7861, 5.4797 with 8 × 40);
     Oswald efficiency e = CL²/(π AR CDi) from the near-field (Joukowski) induced drag
     within [0.99, 1.01]."""
@@ -77,7 +77,7 @@ def test_steady_long_wake_equals_horseshoe():
 
 
 def test_elliptic_plate_fine_mesh_converges():
-    """benchmarks.md item 12 on a fine mesh (AR 8, 16 × 80 panels): CL_α = 4.794 within 0.3 %
+    """docs/verification.md item 12 on a fine mesh (AR 8, 16 × 80 panels): CL_α = 4.794 within 0.3 %
     (measured 4.7904) and e within [0.999, 1.01] (measured 1.0003; "never > 1.01")."""
     lattice, area = _elliptic(8, 16, 80)
     _, cl, cd = _coefficients(lattice, area)

@@ -1,4 +1,4 @@
-"""Unsteady vortex-lattice verification: benchmarks.md items 13, 14 and 15 (2D indicial and
+"""Unsteady vortex-lattice verification: docs/verification.md items 13, 14 and 15 (2D indicial and
 harmonic responses). The 2D limit is a wing of span 1e4 chords with one spanwise panel."""
 
 import numpy as np
@@ -12,7 +12,7 @@ SPAN = 1e4
 
 
 def test_wagner_indicial_lift():
-    """benchmarks.md item 13, Wagner function: impulsive start at α = 0.01 rad, AR 1e4, M = 8,
+    """docs/verification.md item 13, Wagner function: impulsive start at α = 0.01 rad, AR 1e4, M = 8,
     Δt = c/(M U), unlimited wake. CL/(2πα) against φ(s): 2 % for s >= 4, 1 % for s >= 9
     (measured +1.33 % at s = 4, +0.35 % at 10, +0.09 % at 20, +0.01 % at 50)."""
     m, alpha = 8, 0.01
@@ -52,7 +52,7 @@ def _kussner(m, s_max):
 
 
 def test_kussner_gust_response_long_time():
-    """benchmarks.md item 14, Küssner function, sharp-edged gust as the background flow (w0/U
+    """docs/verification.md item 14, Küssner function, sharp-edged gust as the background flow (w0/U
     = 1e-3, wake convected by it), M = 16: ψ(s) within 2 % at s = 4, 10, 20, 50 (measured
     +0.97 %, +0.18 %, +0.04 %, +0.005 %)."""
     got = _kussner(16, 50)
@@ -61,7 +61,7 @@ def test_kussner_gust_response_long_time():
 
 
 def test_kussner_gust_end_of_penetration():
-    """benchmarks.md item 14 at s = 2 (front at the trailing edge) and 4: ψ = 0.55081, 0.69454
+    """docs/verification.md item 14 at s = 2 (front at the trailing edge) and 4: ψ = 0.55081, 0.69454
     within 2 %. The discrete gust arrival makes the error O(1/M) here (+9 % at M = 16), so
     M = 128 (measured +1.41 %, +0.12 %)."""
     got = _kussner(128, 4)
@@ -97,7 +97,7 @@ def _plunge(k, m, periods):
 @pytest.mark.parametrize("k, m, periods, magnitude, phase_deg",
                          [(0.1, 8, 3, 0.5283, 81.6), (0.5, 32, 4, 1.9042, 99.4)])
 def test_theodorsen_plunge(k, m, periods, magnitude, phase_deg):
-    """benchmarks.md item 15, Theodorsen: plunge lift per h/b (h down) CL = π(−k² + 2ikC(k)):
+    """docs/verification.md item 15, Theodorsen: plunge lift per h/b (h down) CL = π(−k² + 2ikC(k)):
     |CL| = 0.5283 at +81.6° (k = 0.1), 1.9042 at +99.4° (k = 0.5); 2 %, 2°. Harmonic fit of
     the last period after a start from rest (measured 0.5293 at 82.3°, M = 8; 1.9219 at
     100.0°, M = 32)."""

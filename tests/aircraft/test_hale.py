@@ -8,7 +8,7 @@ from gustenv.aircraft import (ControlSurface, Member, Section, Surface, aircraft
 
 
 def test_sharpy_preset_mass_and_discretisation():
-    """benchmarks.md item 18 / SHARPy simple HALE: 32 three-node elements, 65 nodes, total mass
+    """docs/verification.md item 18 / SHARPy simple HALE: 32 three-node elements, 65 nodes, total mass
     78.25 kg (2 x 16 x 0.75 + 10 x 0.2 + 2.5 x 0.3 + 5 x 0.3 + 50), 224 bound panels (M = 4)."""
     ac = hale("sharpy")
     d = ac.discretise()

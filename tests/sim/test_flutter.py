@@ -1,4 +1,4 @@
-"""Patil–Hodges–Cesnik wing flutter in the coupled solver (benchmarks.md item 17)."""
+"""Patil–Hodges–Cesnik wing flutter in the coupled solver (docs/verification.md item 17)."""
 
 import numpy as np
 import pytest
@@ -30,7 +30,7 @@ def tip_twist_response(U, duration=1.6, elements=8, m=8, wake_rows=80):
 
 @pytest.mark.slow
 def test_patil_wing_flutter_speed():
-    """benchmarks.md item 17: strip theory gives U_F = 32.21 m/s, omega_F = 22.61 rad/s; a 3D
+    """docs/verification.md item 17: strip theory gives U_F = 32.21 m/s, omega_F = 22.61 rad/s; a 3D
     UVLM sits 0 to +10 % above. The flutter mode (band 2-8 Hz) must decay at 32.2 m/s and grow
     at 36 m/s (measured with M = 8, 16 spanwise panels, 80 wake rows: U_F ~ 35.0 m/s, +8.7 %),
     oscillating within 10 % of omega_F (measured 20.9 rad/s at 36 m/s from zero crossings)."""

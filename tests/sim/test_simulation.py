@@ -26,7 +26,7 @@ def test_trimmed_aircraft_stays_trimmed_in_still_air(sharpy_trim):
 
 
 def test_free_fall_through_the_coupled_path(sharpy_trim):
-    """benchmarks.md item 8 through the full coupled step: with the air made ~1e-12 as dense
+    """docs/verification.md item 8 through the full coupled step: with the air made ~1e-12 as dense
     the aircraft's linear momentum changes only by gravity, p(t) = p0 - M g t z (M = 78.25 kg),
     to 1e-6 of the weight impulse, and the FSI converges at once (thrust switched off): in
     two iterations with the beam converged every iteration, in three with one Newton

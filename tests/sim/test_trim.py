@@ -7,7 +7,7 @@ from gustenv.sim.trim import air_velocity_A, gravity_A
 
 
 def test_sharpy_hale_trim(sharpy_trim):
-    """benchmarks.md item 18 (SHARPy simple HALE, U = 10 m/s, rho = 1.225, g = 9.81, M = 4,
+    """docs/verification.md item 18 (SHARPy simple HALE, U = 10 m/s, rho = 1.225, g = 9.81, M = 4,
     32 elements, 20-panel / 5 m straight static wake): alpha = 4.3039 deg (0.1 deg),
     elevator = -2.0778 deg (0.2 deg), thrust = 5.8558 N (5 %)."""
     t = sharpy_trim
@@ -18,7 +18,7 @@ def test_sharpy_hale_trim(sharpy_trim):
 
 
 def test_sharpy_hale_trimmed_shape_and_root_loads(sharpy_trim):
-    """benchmarks.md item 18: trimmed tip rise 3.87 m, root OOP -1722 N m and torsion +2.9 N m
+    """docs/verification.md item 18: trimmed tip rise 3.87 m, root OOP -1722 N m and torsion +2.9 N m
     (3 %; torsion is ~0.2 % of OOP, so 1 N m) at the root element. The frame-independent
     in-plane moment is ~+93 N m; SHARPy's +492 is its frame-dependent reporting formula
     (tested in test_sharpy_reported_root_loads)."""
@@ -32,7 +32,7 @@ def test_sharpy_hale_trimmed_shape_and_root_loads(sharpy_trim):
 
 
 def test_sharpy_reported_root_loads(sharpy_trim):
-    """benchmarks.md item 18 with SHARPy's own reporting formula (xbeam cbeam3_kmat_loads at
+    """docs/verification.md item 18 with SHARPy's own reporting formula (xbeam cbeam3_kmat_loads at
     the root element's centre, total rotation vectors in SHARPy's A frame): IP +492 N m and
     OOP -1722 N m within 3 %, torsion +2.9 within 1 N m."""
     from gustenv.sim.loads import sharpy_element_loads

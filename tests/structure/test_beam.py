@@ -63,7 +63,7 @@ def test_beam_is_frozen_and_loads_validated():
 
 def test_mesh_convergence_order():
     """Quadratic elements: the tip-position error of the half-circle roll-up (exact arc,
-    benchmarks.md item 2) falls as h^4 (observed order in [3.7, 4.3] for 4 -> 8 -> 16
+    docs/verification.md item 2) falls as h^4 (observed order in [3.7, 4.3] for 4 -> 8 -> 16
     elements)."""
     err = []
     for n in (4, 8, 16):

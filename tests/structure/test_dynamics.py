@@ -13,7 +13,7 @@ from gustenv.structure.rotations import quat_from_crv
 
 
 def _spaghetti(damping, dt=0.05, t_end=10.0):
-    """Flying spaghetti (benchmarks.md item 7): free beam L = 10 from (6, 0) to (0, 8),
+    """Flying spaghetti (docs/verification.md item 7): free beam L = 10 from (6, 0) to (0, 8),
     EA = GA = 1e4, EI = GJ = 500, rho A = 1, inertia (20, 10, 10); at the (6, 0) end a dead
     force 8 along x and moment 80 about z for t < 2.5 s. Returns times, P, H, E, impulse."""
     beam = straight_beam(10.0, 10, section_stiffness(1e4, 1e4, 1e4, 500, 500, 500),
@@ -43,7 +43,7 @@ def _spaghetti(damping, dt=0.05, t_end=10.0):
 
 
 def test_flying_spaghetti_invariants():
-    """benchmarks.md item 7 (Simo & Vu-Quoc 1988), beta = 1/4, gamma = 1/2: after the loads
+    """docs/verification.md item 7 (Simo & Vu-Quoc 1988), beta = 1/4, gamma = 1/2: after the loads
     end, linear momentum equals the applied impulse to 1e-8 (Newmark integrates the impulse
     with its trapezoidal weights; it tends to 8 * 2.5 = 20 as dt -> 0), angular momentum and
     energy stay constant (energy drift < 1 % over 10 s; H drift < 1e-3)."""
@@ -61,7 +61,7 @@ def test_flying_spaghetti_invariants():
 
 
 def test_flying_spaghetti_damped_energy_decreases():
-    """benchmarks.md item 7: with numerical damping (gamma = 0.5 + 0.02) the energy after the
+    """docs/verification.md item 7: with numerical damping (gamma = 0.5 + 0.02) the energy after the
     loads end never increases (to 1e-9 relative round-off) and does decrease."""
     out, _ = _spaghetti(0.02, t_end=6.0)
     E = out["E"][out["t"] > 2.5 + 1e-9]
@@ -84,7 +84,7 @@ def _t_structure():
 
 
 def test_free_fall_without_deformation():
-    """benchmarks.md item 8: a free structure at rest under gravity falls as
+    """docs/verification.md item 8: a free structure at rest under gravity falls as
     z = z0 - g t^2 / 2 with zero elastic deformation (1e-10), over 50 steps."""
     beam = _t_structure()
     g = 9.81
@@ -102,7 +102,7 @@ def test_free_fall_without_deformation():
 
 
 def test_newmark_period_error_single_mode():
-    """benchmarks.md item 9: trapezoidal Newmark (beta = 1/4, gamma = 1/2) on one linear mode
+    """docs/verification.md item 9: trapezoidal Newmark (beta = 1/4, gamma = 1/2) on one linear mode
     gives the numerical frequency (2/dt) atan(omega dt / 2) -- period error 0.0833 % at
     omega dt = 0.1 -- and conserves its energy. First bending mode of a cantilever at tiny
     amplitude; period from zero crossings over 5 periods, 2e-5 relative."""

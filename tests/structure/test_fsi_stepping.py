@@ -169,7 +169,7 @@ def test_iterate_tangent_modes():
 
 
 def test_free_fall_through_iterate():
-    """benchmarks.md item 8 through the FSI API: the free T-structure at rest under gravity
+    """docs/verification.md item 8 through the FSI API: the free T-structure at rest under gravity
     falls as z = z0 - g t^2 / 2 without deformation (1e-10 m, strain energy < 1e-18 J) over 50
     steps, and its linear momentum is m g t (1e-9 relative)."""
     beam = _t_structure()
@@ -187,7 +187,7 @@ def test_free_fall_through_iterate():
 
 
 def test_flying_spaghetti_invariants_through_iterate():
-    """benchmarks.md item 7 (Simo & Vu-Quoc 1988) through the FSI API, trapezoidal rule: once
+    """docs/verification.md item 7 (Simo & Vu-Quoc 1988) through the FSI API, trapezoidal rule: once
     the loads end (t > 2.5 s) linear momentum equals Newmark's impulse (1e-8), angular
     momentum (1e-3) and energy (1 %) stay constant -- and the states match step()'s run to
     1e-8 m at t = 4 s."""

@@ -13,7 +13,7 @@ EB = dict(EA=1e7, GA=1e7, GJ=1e3, EIy=1.0, EIz=100.0, m=1.0, inertia=(1e-3, 1e-6
 
 
 def test_cantilever_bending_and_torsion_frequencies():
-    """benchmarks.md item 5 (Euler-Bernoulli): cantilever beta L = 1.87510, 4.69409, 7.85476,
+    """docs/verification.md item 5 (Euler-Bernoulli): cantilever beta L = 1.87510, 4.69409, 7.85476,
     omega = (beta L)^2 sqrt(EI/(m L^4)); torsion omega_n = (2n-1) pi/(2L) sqrt(GJ/I); 0.1 %."""
     L = 2.0
     beam = cantilever(L, 20, **{**EB, "GJ": 0.1, "EIz": 1e4})
@@ -26,7 +26,7 @@ def test_cantilever_bending_and_torsion_frequencies():
 
 
 def test_free_free_frequencies_and_rigid_modes():
-    """benchmarks.md item 5: free-free beam beta L = 4.73004, 7.85320, 10.99561 plus 6 zero
+    """docs/verification.md item 5: free-free beam beta L = 4.73004, 7.85320, 10.99561 plus 6 zero
     (rigid-body) modes; the rigid modes are exactly in the null space of K (1e-10)."""
     L = 1.0
     beam = cantilever(L, 20, clamped="none", **EB)
@@ -53,7 +53,7 @@ def test_free_free_frequencies_and_rigid_modes():
 
 
 def test_patil_hale_wing_frequencies():
-    """benchmarks.md item 6, Patil, Hodges & Cesnik (2001) HALE wing, clamped, in vacuum:
+    """docs/verification.md item 6, Patil, Hodges & Cesnik (2001) HALE wing, clamped, in vacuum:
     semispan 16 m, GJ 1e4, EI flap 2e4, EI chord 4e6, m 0.75 kg/m, I 0.1 kg m:
     flap 2.2428, 14.0555, 39.3559; torsion 31.0456; chordwise 31.7183 rad/s, 0.1 %."""
     wing = straight_beam(16.0, 16, section_stiffness(1e9, 1e9, 1e9, 1e4, 2e4, 4e6),

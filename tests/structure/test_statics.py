@@ -9,7 +9,7 @@ from gustenv.structure import Loads, solve_static, section_mass, section_stiffne
 
 
 def test_linear_cantilever():
-    """benchmarks.md item 1 (beam theory): PL^3/3EI + PL/GA, PL^2/2EI; ML^2/2EI, ML/EI;
+    """docs/verification.md item 1 (beam theory): PL^3/3EI + PL/GA, PL^2/2EI; ML^2/2EI, ML/EI;
     PL/EA; TL/GJ, with k = PL^2/EI = 1e-4, 10 quadratic elements, 1e-4 relative."""
     L, EA, GA, GJ, EI = 2.0, 1e6, 5e5, 30.0, 50.0
     beam = cantilever(L, 10, EA=EA, GA=GA, GJ=GJ, EIy=EI, EIz=EI)
@@ -31,7 +31,7 @@ def test_linear_cantilever():
 
 @pytest.mark.parametrize("factor, n_steps", [(1.0, 4), (2.0, 8)])
 def test_pure_moment_roll_up(factor, n_steps):
-    """benchmarks.md item 2 (exact elastica): a tip moment M = f*pi*EI/L bends the beam into
+    """docs/verification.md item 2 (exact elastica): a tip moment M = f*pi*EI/L bends the beam into
     an arc of curvature M/EI; f = 1 puts the tip at (0, 2L/pi), f = 2 closes the full circle.
     20 quadratic elements, 1e-3 L."""
     L, EI = 3.0, 2.0
@@ -53,7 +53,7 @@ MATTIASSON_DEAD = [(1, 0.05643, 0.30172, 0.46135), (2, 0.16064, 0.49346, 0.78175
 
 @pytest.mark.parametrize("k, u, w, theta", MATTIASSON_DEAD)
 def test_mattiasson_dead_load(k, u, w, theta):
-    """benchmarks.md item 3, Mattiasson (1981) elastica table, dead tip load k = PL^2/EI:
+    """docs/verification.md item 3, Mattiasson (1981) elastica table, dead tip load k = PL^2/EI:
     tip shortening u/L, deflection w/L and rotation theta to 0.1 %."""
     L, EI = 1.0, 1.0
     beam = cantilever(L, 10, EA=1e5, GA=1e5, EIy=EI, EIz=EI)
@@ -68,7 +68,7 @@ def test_mattiasson_dead_load(k, u, w, theta):
 @pytest.mark.parametrize("k, u, w, theta", [(1, 0.06435, 0.32064, 0.49588),
                                             (2, 0.23264, 0.57384, 0.96824)])
 def test_mattiasson_follower_load(k, u, w, theta):
-    """benchmarks.md item 3, Mattiasson (1981), follower tip load normal to the deformed tip:
+    """docs/verification.md item 3, Mattiasson (1981), follower tip load normal to the deformed tip:
     u/L, w/L, theta to 0.2 %."""
     beam = cantilever(1.0, 10, EA=1e5, GA=1e5)
     sol = solve_static(beam, Loads(follower=tip_load(beam, [0, 0, -k, 0, 0, 0])),
@@ -83,7 +83,7 @@ def test_mattiasson_follower_load(k, u, w, theta):
 
 
 def test_geradin_cardona_cantilever():
-    """benchmarks.md item 4, Geradin & Cardona (2001): L = 5 m, EA 4.8e8, GA 3.231e8,
+    """docs/verification.md item 4, Geradin & Cardona (2001): L = 5 m, EA 4.8e8, GA 3.231e8,
     GJ 1e6, EI 9.346e6, 600 kN dead tip load, 20 quadratic elements: tip deflection 2.159 m,
     shortening 0.596 m, rotation 0.672 rad, 0.2 %."""
     L = 5.0

@@ -24,7 +24,7 @@ def spectra(field):
 
 
 def test_co_coherence_of_u_matches_iec_model():
-    """Seed paper eq. (3) (benchmarks.md items 20-21): co-coherence of u between point pairs
+    """Seed paper eq. (3) (docs/verification.md items 20-21): co-coherence of u between point pairs
     (real part of the cross-spectrum) matches exp(-a sqrt((f r/U)^2 + (b r/L_u)^2)), a = 10,
     b = 0.12, at lateral and vertical separations; averaged over 8 seeds and bands of bins."""
     case = CASES["regular"]
@@ -85,7 +85,7 @@ def test_height_varying_sigma_honoured_at_every_row():
     """Veers' H = diag(sqrt(S_i)) L honours a spectrum that varies with height (where TurbSim
     and pyconturb scale inexactly): sigma_u(z) falling linearly from 1.2 to 0.2 m/s, with
     local-height Kaimal scales. Each row's variance equals its own band-limited integral
-    sum_k S_z(f_k) df (benchmarks.md item 21), within 10 % averaged over 6 seeds and the row."""
+    sum_k S_z(f_k) df (docs/verification.md item 21), within 10 % averaged over 6 seeds and the row."""
     case = CASES["regular"]
 
     def sig(z):
@@ -108,7 +108,7 @@ def test_height_varying_sigma_honoured_at_every_row():
 
 
 def test_band_limited_variance_fraction_at_10m():
-    """benchmarks.md item 21: a 250 s record at 0.25 s holds only 0.82 / 0.87 / 0.79 of
+    """docs/verification.md item 21: a 250 s record at 0.25 s holds only 0.82 / 0.87 / 0.79 of
     sigma_u^2, sigma_v^2, sigma_w^2 (Kaimal at 10 m); generated records carry that fraction
     (pooled over 8 seeds and the 32 points of the row nearest 10 m, 6 %)."""
     case = CASES["regular"]

@@ -8,7 +8,7 @@ from gustenv.wind import exp_coherence, iec_length_scales, kaimal_psd, mil_hdbk_
 
 
 def test_mil_hdbk_1797_at_10m():
-    """benchmarks.md item 19: at h = 10 m (32.81 ft) L_u = 2 L_v = 67.37 m, L_w = 5.00 m,
+    """docs/verification.md item 19: at h = 10 m (32.81 ft) L_u = 2 L_v = 67.37 m, L_w = 5.00 m,
     sigma_u/sigma_w = 1/(0.177 + 0.000823 h)^0.4 = 1.8886."""
     (Lu, Lv, Lw), ratio = mil_hdbk_1797(10.0)
     assert Lu == pytest.approx(67.37, abs=0.01)
@@ -19,7 +19,7 @@ def test_mil_hdbk_1797_at_10m():
 
 @pytest.mark.parametrize("comp, L", [("u", 67.37), ("v", 33.68), ("w", 5.0)])
 def test_von_karman_psd_integrates_to_variance(comp, L):
-    """benchmarks.md item 19: the per-hertz von Kármán PSD integrates to sigma^2 over f; the
+    """docs/verification.md item 19: the per-hertz von Kármán PSD integrates to sigma^2 over f; the
     seed paper's expression (2 pi times smaller) integrates to sigma^2 over omega."""
     sigma, U = 0.58, 5.41
     total, _ = quad(lambda f: von_karman_psd(f, sigma, L, U, comp), 0, np.inf, limit=500)
@@ -38,7 +38,7 @@ def test_von_karman_high_frequency_slope():
 
 
 def test_kaimal_psd_and_iec_scales():
-    """benchmarks.md item 20 (IEC 61400-1): Kaimal integrates to sigma^2; L_k = 8.1, 2.7, 0.66
+    """docs/verification.md item 20 (IEC 61400-1): Kaimal integrates to sigma^2; L_k = 8.1, 2.7, 0.66
     Lambda_1 with Lambda_1 = 0.7 min(z, 60 m) -> 56.7, 18.9, 4.62 m at z = 10 m."""
     L = iec_length_scales(10.0)
     np.testing.assert_allclose(L, [56.7, 18.9, 4.62], rtol=1e-12)

@@ -18,7 +18,7 @@ def record(field, comp, dt):
 
 
 def test_variance_equals_band_limited_integral():
-    """benchmarks.md item 21: a random-phase record holds exactly the band-limited integral
+    """docs/verification.md item 21: a random-phase record holds exactly the band-limited integral
     sum_k S(f_k) df of the target spectrum (regular case, MIL-HDBK-1797 at 10 m)."""
     dt, T = 0.05, 250.0
     field = von_karman("regular", duration=T, dt=dt, seed=3)
