@@ -220,6 +220,9 @@ def build_parser() -> argparse.ArgumentParser:
     from gustenv.envs.rollout import add_rollout_command
 
     add_rollout_command(sub)
+    from gustenv.benchmark.cli import add_benchmark_command
+
+    add_benchmark_command(sub)
     return parser
 
 

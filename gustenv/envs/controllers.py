@@ -16,6 +16,12 @@ or per rad/s.
     symmetric aileron deflection proportional to the mean root out-of-plane bending deviation
     from trim (more upward bending -> trailing edges up, unloading the outer wing), plus the
     pitch damper on the elevator.
+``"preview"``
+    load feedback plus a feed-forward of the previewed vertical gust: symmetric ailerons
+    ``-k_w w(d_lead) / (1 m/s)``, with ``w(d_lead)`` the ``preview`` observation's vertical
+    wind interpolated at ``d_lead`` metres ahead (a gust ``d`` ahead reaches the aircraft
+    after ``d / airspeed``, since frozen turbulence convects with the air). Needs the
+    ``preview`` observation group.
 
 Signs (checked in tests/envs/test_controllers.py): positive q is nose down (rotation about
 +y_A, the left wing) and a trailing-edge-down elevator pitches the nose down, so the damper
@@ -27,7 +33,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["CONTROLLERS", "make_controller", "NoControl", "PitchDamper", "LoadFeedback"]
+__all__ = ["CONTROLLERS", "make_controller", "NoControl", "PitchDamper", "LoadFeedback",
+           "PreviewFeedForward"]
 
 
 class NoControl:
@@ -81,15 +88,61 @@ class LoadFeedback(PitchDamper):
         super().__init__(k_q, k_z)
         self.k_oop = float(k_oop)
 
+    def aileron(self, env, obs) -> float:
+        """The symmetric aileron command before saturation."""
+        d_oop = (env.sim.root_loads()[:, 1] - env._trim_loads[:, 1]).mean() / env.load_scale[1]
+        return float(self.k_oop * d_oop)
+
     def __call__(self, env, obs) -> np.ndarray:
         a = np.zeros(env.action_space.shape, dtype=np.float64)
         a[0] = self.elevator(env)
-        d_oop = (env.sim.root_loads()[:, 1] - env._trim_loads[:, 1]).mean() / env.load_scale[1]
-        a[1] = a[2] = self.k_oop * d_oop
+        a[1] = a[2] = self.aileron(env, obs)
         return np.clip(a, -1.0, 1.0).astype(np.float32)
 
 
-CONTROLLERS = {"none": NoControl, "pitch_damper": PitchDamper, "load_feedback": LoadFeedback}
+class PreviewFeedForward(LoadFeedback):
+    """Load feedback plus ailerons ``-k_w w(d_lead) / (1 m/s)`` from the preview observation.
+
+    Parameters
+    ----------
+    k_w : float
+        Aileron command per m/s of previewed upward gust (an upward gust is met with
+        trailing edges up).
+    d_lead : float
+        Preview distance [m] whose vertical wind is fed forward, interpolated linearly
+        between the env's ``preview_distances`` (must lie within them).
+    k_oop, k_q, k_z : float
+        As :class:`LoadFeedback`.
+    """
+
+    name = "preview"
+
+    def __init__(self, k_w: float = 0.2, d_lead: float = 10.0, k_oop: float = 0.5,
+                 k_q: float = 2.0, k_z: float = 0.5):
+        super().__init__(k_oop, k_q, k_z)
+        self.k_w, self.d_lead = float(k_w), float(d_lead)
+
+    def previewed_w(self, env, obs) -> float:
+        """Vertical wind [m/s] (G, minus the reference wind) ``d_lead`` ahead, from ``obs``."""
+        if "preview" not in env.observation_groups:
+            raise ValueError(f"the preview controller needs the 'preview' observation group; "
+                             f"the env has {env.observation_groups}")
+        dist = np.asarray(env.preview_distances, dtype=float)
+        if not dist.min() <= self.d_lead <= dist.max():
+            raise ValueError(f"preview d_lead = {self.d_lead} m must lie within the env's "
+                             f"preview_distances [{dist.min()}, {dist.max()}] m")
+        idx = [env.observation_index[f"preview_w_{d:g}m"] for d in env.preview_distances]
+        w = np.asarray(obs, dtype=np.float64)[idx] * np.array(
+            [env.observation_entries[i].scale for i in idx])
+        order = np.argsort(dist)
+        return float(np.interp(self.d_lead, dist[order], w[order]))
+
+    def aileron(self, env, obs) -> float:
+        return super().aileron(env, obs) - self.k_w * self.previewed_w(env, obs)
+
+
+CONTROLLERS = {"none": NoControl, "pitch_damper": PitchDamper, "load_feedback": LoadFeedback,
+               "preview": PreviewFeedForward}
 
 
 def make_controller(controller, **gains):

@@ -22,8 +22,12 @@ __all__ = ["HALEEnv", "PAPER_OFFSETS", "DEFAULT_REWARD_WEIGHTS", "REWARD_TERMS"]
 PAPER_OFFSETS = (0.0, 10.0, 50.0, 200.0, -200.0)
 """Initial lateral positions Y [m] of the paper's LES cases L*1..L*5 (table 3)."""
 
-DEFAULT_REWARD_WEIGHTS = {"oop": 1.0, "torsion": 0.5, "altitude": 0.1, "attitude": 0.1,
-                          "effort": 0.01, "alive": 1.0}
+DEFAULT_REWARD_WEIGHTS = {"oop": 25.0, "torsion": 25.0, "altitude": 1.0, "attitude": 0.5,
+                          "effort": 0.05, "alive": 1.0}
+"""Reward weights: with the default ``load_scale`` the load terms are ``-(dOOP / 100 N m)^2``
+and ``-(dT / 10 N m)^2``, so open loop in regular von Kármán turbulence (root OOP deviation
+RMS ~40-65 N m, torsion ~3-5 N m) costs ~0.2-0.5 per step against the alive bonus of 1 (v0.1
+used oop 1, torsion 0.5: ~0.01 per step, invisible in the return)."""
 REWARD_TERMS = tuple(f"reward_{k}" for k in DEFAULT_REWARD_WEIGHTS)
 
 _TERMINATIONS = ("ground_strike", "structural_limit", "attitude_limit", "airspeed_limit",
@@ -138,8 +142,13 @@ class HALEEnv(gym.Env):
     - ``reward_alive = w_alive`` if the step did not terminate, else 0
 
     ``reward = sum of the six terms``; each term is in ``info`` under its name. Default
-    weights ``{"oop": 1.0, "torsion": 0.5, "altitude": 0.1, "attitude": 0.1, "effort": 0.01,
-    "alive": 1.0}`` (``reward_weights`` overrides any of them).
+    weights ``{"oop": 25, "torsion": 25, "altitude": 1, "attitude": 0.5, "effort": 0.05,
+    "alive": 1}`` (``reward_weights`` overrides any of them). The scale: with the default
+    ``load_scale`` the load terms read ``-(dOOP / 100 N m)^2`` and ``-(dT / 10 N m)^2``; open
+    loop in regular von Kármán turbulence (root OOP RMS ~40-65 N m, torsion RMS ~3-5 N m) costs
+    ~0.2-0.5 per step, so the load terms, not the alive bonus, set the differences in return
+    between controllers. The alive bonus still outweighs the regular-case load cost, so
+    ending an episode early never pays.
 
     ## Starting State
 
@@ -202,7 +211,9 @@ class HALEEnv(gym.Env):
 
     ## Version History
 
-    - v0: initial release (gustenv 0.1).
+    - v0: initial release (gustenv 0.1); reward weights rescaled so the load terms carry
+      the signal (oop 1 -> 25, torsion 0.5 -> 25, altitude 0.1 -> 1, attitude 0.1 -> 0.5,
+      effort 0.01 -> 0.05; issue 20).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 40}

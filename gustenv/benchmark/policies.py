@@ -1,0 +1,173 @@
+"""Controllers of the benchmark: baselines by name, trained policies by folder, and the
+wrappers that training and evaluation share (seed schedules, residual actions).
+
+A controller is a callable ``controller(env, obs) -> action`` on the unwrapped
+:class:`~gustenv.envs.HALEEnv` (as in :mod:`gustenv.envs.controllers`).
+
+A policy folder (``training/policies/<task>/<algo>/``) holds ``model.zip`` (Stable-Baselines3),
+``vecnormalize.pkl`` (the observation statistics it was trained with), ``config.toml`` and
+``meta.json``: ``algo`` ("ppo" or "sac"), ``task``, ``residual`` (``{"base": name, "scale": s}``
+or null) and the training commit. A residual policy's action is
+``clip(base(env, obs) + s * policy(obs), -1, 1)``: the agent learns a correction to a tuned
+baseline rather than the whole control law.
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+from pathlib import Path
+
+import gymnasium as gym
+import numpy as np
+
+from gustenv.benchmark.tasks import get_task, tuned_gains
+
+__all__ = ["SeedSchedule", "ResidualAction", "PolicyController", "make_baseline",
+           "resolve_controller", "BASELINES", "POLICY_FILES"]
+
+BASELINES = ("none", "pitch_damper", "load_feedback", "preview")
+POLICY_FILES = ("model.zip", "vecnormalize.pkl", "meta.json")
+
+
+class SeedSchedule(gym.Wrapper):
+    """Reset with episode seeds from a list: in order (cycling) or drawn at random.
+
+    A ``reset(seed=s)`` from outside still resets with ``s``; ``reset()`` takes the next seed
+    of the schedule, so vectorised training and SB3's evaluation flies exactly ``seeds``.
+    """
+
+    def __init__(self, env, seeds, shuffle: bool = False, rng_seed: int = 0):
+        super().__init__(env)
+        self.seeds = tuple(int(s) for s in seeds)
+        if not self.seeds:
+            raise ValueError("SeedSchedule needs at least one seed")
+        self.shuffle = bool(shuffle)
+        self._rng = np.random.default_rng(rng_seed)
+        self._next = 0
+
+    def reset(self, *, seed=None, options=None):
+        if seed is None:
+            if self.shuffle:
+                seed = self.seeds[int(self._rng.integers(len(self.seeds)))]
+            else:
+                seed = self.seeds[self._next % len(self.seeds)]
+                self._next += 1
+        return self.env.reset(seed=int(seed), options=options)
+
+
+class ResidualAction(gym.Wrapper):
+    """The agent's action scaled by ``scale`` and added to a baseline's, clipped to [-1, 1]."""
+
+    def __init__(self, env, base, scale: float):
+        super().__init__(env)
+        if not (np.isfinite(scale) and scale > 0):
+            raise ValueError(f"residual scale must be finite and > 0; got {scale}")
+        self.base, self.scale = base, float(scale)
+        self._obs = None
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self._obs = obs
+        return obs, info
+
+    def step(self, action):
+        a = combine(self.base(self.env.unwrapped, self._obs), action, self.scale)
+        obs, r, term, trunc, info = self.env.step(a)
+        self._obs = obs
+        return obs, r, term, trunc, info
+
+
+def combine(base_action, agent_action, scale: float) -> np.ndarray:
+    """``clip(base + scale * clip(agent, -1, 1), -1, 1)`` as float32."""
+    agent = np.clip(np.asarray(agent_action, dtype=np.float64), -1.0, 1.0)
+    return np.clip(np.asarray(base_action, dtype=np.float64) + scale * agent,
+                   -1.0, 1.0).astype(np.float32)
+
+
+def make_baseline(name: str, task=None, gains: dict | None = None):
+    """A baseline controller by name with ``gains``, else ``task``'s tuned gains, else the
+    class defaults; the gains used are in its ``gains`` attribute."""
+    import inspect
+
+    from gustenv.envs.controllers import CONTROLLERS, make_controller
+
+    if name not in BASELINES:
+        raise ValueError(f"unknown baseline {name!r}; valid: {list(BASELINES)}")
+    if gains is None:
+        gains = tuned_gains(task, name) if task is not None and name != "none" else {}
+    ctrl = make_controller(name, **gains)
+    defaults = {k: p.default for k, p in
+                inspect.signature(CONTROLLERS[name].__init__).parameters.items()
+                if p.default is not inspect.Parameter.empty}
+    ctrl.gains = {**defaults, **gains}
+    return ctrl
+
+
+class PolicyController:
+    """A trained SB3 policy from its folder, as a ``(env, obs) -> action`` controller.
+
+    Parameters
+    ----------
+    folder : path
+        Holds ``model.zip``, ``vecnormalize.pkl`` and ``meta.json``.
+    env : HALEEnv
+        The task's env; its observation and action shapes must match the policy's
+        (ValueError naming both).
+    """
+
+    def __init__(self, folder, env):
+        folder = Path(folder)
+        missing = [f for f in POLICY_FILES if not (folder / f).exists()]
+        if missing:
+            raise ValueError(f"policy folder {str(folder)!r} lacks {missing} (needs "
+                             f"{list(POLICY_FILES)})")
+        self.folder = folder
+        self.meta = json.loads((folder / "meta.json").read_text())
+        algo = self.meta.get("algo")
+        try:
+            from stable_baselines3 import PPO, SAC
+        except ImportError as err:     # pragma: no cover - the [rl] extra
+            raise ValueError(f"policy {folder} needs the [rl] extra: {err}") from err
+        classes = {"ppo": PPO, "sac": SAC}
+        if algo not in classes:
+            raise ValueError(f"{folder}/meta.json: algo must be one of {sorted(classes)}; "
+                             f"got {algo!r}")
+        self.model = classes[algo].load(folder / "model.zip", device="cpu")
+        with open(folder / "vecnormalize.pkl", "rb") as f:
+            self.normalizer = pickle.load(f)
+        pol_obs = tuple(self.model.observation_space.shape)
+        pol_act = tuple(self.model.action_space.shape)
+        if pol_obs != tuple(env.observation_space.shape) or \
+                pol_act != tuple(env.action_space.shape):
+            raise ValueError(f"policy {folder} has observation shape {pol_obs} and action "
+                             f"shape {pol_act}; the task's env has observation shape "
+                             f"{tuple(env.observation_space.shape)} and action shape "
+                             f"{tuple(env.action_space.shape)}")
+        res = self.meta.get("residual")
+        self.base = make_baseline(res["base"], self.meta.get("task"), res.get("gains")) \
+            if res else None
+        self.scale = float(res["scale"]) if res else 1.0
+        self.name = self.meta.get("name", f"{algo}")
+
+    def __call__(self, env, obs) -> np.ndarray:
+        o = self.normalizer.normalize_obs(np.asarray(obs, dtype=np.float32)[None])[0]
+        act = self.model.predict(o, deterministic=True)[0]
+        if self.base is None:
+            return np.clip(act, -1.0, 1.0).astype(np.float32)
+        return combine(self.base(env, obs), act, self.scale)
+
+
+def resolve_controller(entry: str, task, env):
+    """``(label, controller)`` of a benchmark entry: a baseline name or a policy folder.
+
+    ValueError lists the baselines when ``entry`` is neither.
+    """
+    if entry in BASELINES:
+        return entry, make_baseline(entry, get_task(task))
+    path = Path(entry)
+    if path.is_dir():
+        ctrl = PolicyController(path, env)
+        return ctrl.meta.get("label", f"{ctrl.meta.get('algo', 'policy')} ({path})"), ctrl
+    raise ValueError(f"unknown controller {entry!r}: neither a baseline ({', '.join(BASELINES)})"
+                     f" nor a policy folder (with {', '.join(POLICY_FILES)})")
