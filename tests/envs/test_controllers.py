@@ -25,11 +25,12 @@ def test_sign_conventions(small_kwargs):
     assert fs["omega_A"][1] > 0
 
 
-@pytest.mark.parametrize("name", ["none", "pitch_damper", "load_feedback"])
+@pytest.mark.parametrize("name", ["none", "pitch_damper", "load_feedback", "preview"])
 def test_controllers_return_valid_actions(name, small_kwargs):
     """Each baseline returns float32 actions inside the action space; "none" is all zeros;
     an unknown name is a ValueError listing the valid ones."""
-    env = HALEEnv("vonkarman", "mild", **small_kwargs, turbulence_pool=None)
+    env = HALEEnv("vonkarman", "mild", **small_kwargs, turbulence_pool=None,
+                  observation=("loads", "flight", "actuators", "preview"))
     ctrl = make_controller(name)
     obs, _ = env.reset(seed=0)
     for _ in range(3):
@@ -42,3 +43,30 @@ def test_controllers_return_valid_actions(name, small_kwargs):
             break
     with pytest.raises(ValueError, match="load_feedback"):
         make_controller("lqr")
+
+
+def test_preview_feed_forward(small_kwargs):
+    """The preview baseline is load feedback plus ailerons -k_w w(d_lead): in steady wind the
+    previewed gust is 0 and it commands exactly what load feedback does; an observed upward
+    gust of 1 m/s at every preview distance (obs = w / scale 2 m/s) lowers both aileron
+    commands by k_w (trailing edges up); without the preview group, or with d_lead outside
+    the preview distances, it is a ValueError."""
+    env = HALEEnv("none", **small_kwargs, observation=("loads", "flight", "actuators",
+                                                        "preview"))
+    obs, _ = env.reset(seed=0)
+    for _ in range(3):
+        obs, *_ = env.step(np.array([0.0, 0.3, 0.3], np.float32))
+    pre = make_controller("preview", k_w=0.2, d_lead=15.0, k_oop=0.5)
+    lf = make_controller("load_feedback", k_oop=0.5)
+    assert np.array_equal(pre(env, obs), lf(env, obs))
+    gust = obs.copy()
+    for d in env.preview_distances:
+        gust[env.observation_index[f"preview_w_{d:g}m"]] = 0.5
+    diff = pre(env, gust).astype(float) - lf(env, gust).astype(float)
+    assert diff[0] == 0.0 and diff[1:] == pytest.approx([-0.2, -0.2], abs=1e-6)
+    with pytest.raises(ValueError, match="within"):
+        make_controller("preview", d_lead=80.0)(env, obs)
+    plain = HALEEnv("none", **small_kwargs)
+    o, _ = plain.reset(seed=0)
+    with pytest.raises(ValueError, match="preview"):
+        pre(plain, o)

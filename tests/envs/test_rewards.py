@@ -33,8 +33,8 @@ def test_effort_term_and_weights(small_kwargs):
     a = np.array([0.5, -0.25, 1.0], np.float32)
     _, reward, *_ = env.step(a)
     assert reward == pytest.approx(-2.0 * float(np.mean(a.astype(np.float64) ** 2)), rel=1e-12)
-    assert DEFAULT_REWARD_WEIGHTS == {"oop": 1.0, "torsion": 0.5, "altitude": 0.1,
-                                      "attitude": 0.1, "effort": 0.01, "alive": 1.0}
+    assert DEFAULT_REWARD_WEIGHTS == {"oop": 25.0, "torsion": 25.0, "altitude": 1.0,
+                                      "attitude": 0.5, "effort": 0.05, "alive": 1.0}
     with pytest.raises(ValueError, match="unknown reward weight"):
         HALEEnv("none", **small_kwargs, reward_weights={"lift": 1.0})
 
