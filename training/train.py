@@ -170,12 +170,16 @@ def main(argv=None) -> int:
         WallClock(),
     ])
     start = model.num_timesteps
+    from gustenv.benchmark.leaderboard import git_commit
+
+    commit = git_commit()
     model.learn(total_timesteps=max(total - start, 1), callback=callbacks,
                 reset_num_timesteps=not args.resume)
     wall = time.perf_counter() - t0
     model.save(out / "model.zip")
     venv.save(str(out / "vecnormalize.pkl"))
     summary = {"timesteps": int(model.num_timesteps), "wall_s_this_run": wall,
+               "commit": commit,
                "steps_per_s": (model.num_timesteps - start) / wall}
     old = out / "train_summary.json"
     if args.resume and old.exists():

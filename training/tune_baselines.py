@@ -1,6 +1,7 @@
 """Tune the classical baselines' gains on a task's train seeds (coarse grid search).
 
-    nice -n 10 python training/tune_baselines.py HALE-VK-regular [--seeds 2] [--duration 10]
+    nice -n 10 python training/tune_baselines.py HALE-VK-regular [--seeds 2] [--duration 8]
+        [--workers 5]
 
 Searches ``load_feedback`` (k_oop), then ``preview`` (k_w, d_lead) on top of the tuned load
 feedback (:mod:`gustenv.benchmark.tuning`: cost, grid), and merges the result into
@@ -25,12 +26,13 @@ def main(argv=None) -> int:
     p.add_argument("--seeds", type=int, default=2, help="number of train seeds")
     p.add_argument("--duration", type=float, default=10.0, help="episode length [s]")
     p.add_argument("--only", default="load_feedback,preview", help="baselines to tune")
+    p.add_argument("--workers", type=int, default=1, help="processes (one per grid point)")
     args = p.parse_args(argv)
     results = {}
     for name in args.only.split(","):
         fixed = results.get("load_feedback", {}).get("gains") if name == "preview" else None
         results[name] = tune_gains(args.task, name, fixed=fixed, n_seeds=args.seeds,
-                                   duration=args.duration)
+                                   duration=args.duration, workers=args.workers)
         results[name]["commit"] = git_commit()
         results[name]["command"] = "python training/tune_baselines.py " + " ".join(
             sys.argv[1:] if argv is None else argv)

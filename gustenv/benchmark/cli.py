@@ -21,7 +21,7 @@ def _cmd_benchmark(args) -> int:
     rows = run_benchmark(args.task, args.controllers.split(","), episodes=args.episodes,
                          seeds=_seeds(args.seeds) if args.seeds else None,
                          duration=args.duration, output_dir=args.output,
-                         progress=not args.quiet,
+                         progress=not args.quiet, workers=args.workers,
                          command="gustenv " + " ".join(shlex.quote(a) for a in sys.argv[1:]))
     print(f"{'controller':<40} {'OOP RMS':>9} {'change':>8} {'torsion RMS':>12} "
           f"{'change':>8} {'max dz':>7} {'term.':>6}")
@@ -49,5 +49,7 @@ def add_benchmark_command(subparsers):
                    "test seeds)")
     p.add_argument("--duration", type=float, default=None, help="episode length [s]")
     p.add_argument("-o", "--output", default="leaderboard", help="output folder")
+    p.add_argument("--workers", type=int, default=1,
+                   help="processes flying episodes in parallel (default 1)")
     p.set_defaults(func=_cmd_benchmark)
     return p

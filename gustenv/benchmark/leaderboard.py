@@ -104,10 +104,26 @@ def _load_cached(path: Path, key: str):
                               str(z["termination_reason"]), str(z["truncation_reason"]))
 
 
+def _save(path: Path, key: str, h: EpisodeHistory) -> None:
+    np.savez_compressed(path, key=key, channels=np.array(h.channels),
+                        termination_reason=h.termination_reason,
+                        truncation_reason=h.truncation_reason, **h.arrays())
+
+
+def _fly_job(task_name, entry, seed, duration, overrides, path, key) -> str:
+    """One episode in a worker process: build the env and controller, fly, save."""
+    task = get_task(task_name)
+    env = task.make_env(duration, **overrides)
+    _, ctrl = resolve_controller(entry, task, env)
+    _save(Path(path), key, fly_episode(env, ctrl, seed))
+    env.close()
+    return str(path)
+
+
 def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
                   duration: float | None = None, output_dir="leaderboard",
                   env_overrides: dict | None = None, progress: bool = True,
-                  command: str | None = None) -> list[dict]:
+                  command: str | None = None, workers: int = 1) -> list[dict]:
     """Fly the protocol and write the leaderboard (see the module docstring).
 
     Parameters
@@ -129,6 +145,8 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
         Extra ``HALEEnv`` keyword arguments (e.g. a small aircraft in tests).
     command : str, optional
         The command line to print in ``leaderboard.md``.
+    workers : int
+        Fly the episodes not already in ``output_dir/episodes`` in this many processes.
 
     Returns
     -------
@@ -155,27 +173,45 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
     resolved = [(e, *resolve_controller(e, task, env)) for e in entries]
     out = Path(output_dir)
     (out / "episodes").mkdir(parents=True, exist_ok=True)
+    if int(workers) != workers or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1; got {workers}")
     histories: dict[str, list] = {}
     per_episode = []
     bar = tqdm(total=len(resolved) * len(seeds), desc=f"{task.name}", unit="episode",
                disable=not progress)
+    jobs = {}
+    for entry, label, ctrl in resolved:
+        for seed in seeds:
+            key = _episode_key(task, entry, ctrl, seed, env.duration, overrides)
+            path = out / "episodes" / f"{_slug(label)}_{seed}.npz"
+            if _load_cached(path, key) is None:
+                jobs[(label, seed)] = (task.name, entry, seed, env.duration, overrides, path,
+                                       key)
+    if workers > 1 and len(jobs) > 1:
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(max_workers=min(int(workers), len(jobs))) as pool:
+            futures = [pool.submit(_fly_job, *job) for job in jobs.values()]
+            for fut in as_completed(futures):
+                fut.result()
+                bar.update()
+        jobs = {}
     for entry, label, ctrl in resolved:
         histories[label] = []
         for seed in seeds:
             key = _episode_key(task, entry, ctrl, seed, env.duration, overrides)
             path = out / "episodes" / f"{_slug(label)}_{seed}.npz"
-            h = _load_cached(path, key)
-            if h is None:
+            if (label, seed) in jobs:
                 h = fly_episode(env, ctrl, seed)
-                np.savez_compressed(path, key=key, channels=np.array(h.channels),
-                                    termination_reason=h.termination_reason,
-                                    truncation_reason=h.truncation_reason, **h.arrays())
+                _save(path, key, h)
+                bar.update()
+            else:
+                h = _load_cached(path, key)
             histories[label].append(h)
             m = episode_metrics(h)
             per_episode.append({"controller": label, "seed": seed,
                                 "end": h.termination_reason or h.truncation_reason, **m})
             bar.set_postfix(controller=label, oop_rms=f"{m['oop_rms']:.1f}")
-            bar.update()
     bar.close()
     env.close()
     rows = _rows(resolved, per_episode, seeds)

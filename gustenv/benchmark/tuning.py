@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import itertools
 import logging
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -29,7 +30,7 @@ log = logging.getLogger(__name__)
 
 DEFAULT_GRIDS = {
     "load_feedback": {"k_oop": (0.5, 1.0, 2.0, 4.0)},
-    "preview": {"k_w": (0.1, 0.25, 0.5), "d_lead": (10.0, 20.0)},
+    "preview": {"k_w": (0.15, 0.4), "d_lead": (10.0, 20.0)},
 }
 """Gains searched per baseline; the others keep their class defaults (``preview`` also takes
 the tuned ``load_feedback`` gains when given as ``fixed``)."""
@@ -40,11 +41,21 @@ def _cost(m: dict, ref: dict) -> float:
             + 10.0 * m["terminated"])
 
 
+def _mean_metrics(task_name, controller, gains, seeds, duration, env_overrides) -> dict:
+    """Mean episode metrics of one gain set (one worker's job)."""
+    env = get_task(task_name).make_env(duration, **(env_overrides or {}))
+    ctrl = make_baseline(controller, gains=gains)
+    ms = [episode_metrics(fly_episode(env, ctrl, s)) for s in seeds]
+    env.close()
+    return {k: float(np.mean([m[k] for m in ms])) for k in ms[0]}
+
+
 def tune_gains(task, controller: str, grid: dict | None = None, *, fixed: dict | None = None,
                n_seeds: int = 2, duration: float = 10.0, env_overrides: dict | None = None,
-               progress: bool = True) -> dict:
+               workers: int = 1, progress: bool = True) -> dict:
     """Grid search of ``controller``'s gains on the first ``n_seeds`` train seeds.
 
+    ``workers > 1`` flies the open loop and the grid points in that many processes.
     Returns ``{"gains": best, "cost": J, "open_loop": metrics, "trials": [...], "seeds",
     "duration"}`` (each trial: gains, cost, mean oop_rms and torsion_rms).
     """
@@ -54,25 +65,28 @@ def tune_gains(task, controller: str, grid: dict | None = None, *, fixed: dict |
     grid = dict(DEFAULT_GRIDS[controller] if grid is None else grid)
     if not grid:
         raise ValueError(f"empty gain grid for {controller!r}")
-    seeds = task.train_seeds[:int(n_seeds)]
-    env = task.make_env(duration, **(env_overrides or {}))
-
-    def mean_metrics(ctrl) -> dict:
-        ms = [episode_metrics(fly_episode(env, ctrl, s)) for s in seeds]
-        return {k: float(np.mean([m[k] for m in ms])) for k in ms[0]}
-
-    ref = mean_metrics(make_baseline("none"))
+    if int(workers) != workers or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1; got {workers}")
+    seeds = tuple(task.train_seeds[:int(n_seeds)])
     names = sorted(grid)
-    combos = list(itertools.product(*(grid[n] for n in names)))
+    gain_sets = [{**(fixed or {}), **dict(zip(names, map(float, values)))}
+                 for values in itertools.product(*(grid[n] for n in names))]
+    jobs = [("none", {})] + [(controller, g) for g in gain_sets]
+    args = [(task.name, c, g, seeds, duration, env_overrides) for c, g in jobs]
+    if workers == 1:
+        results = [_mean_metrics(*a) for a in tqdm(args, desc=f"tune {controller}",
+                                                   disable=not progress)]
+    else:
+        with ProcessPoolExecutor(max_workers=int(workers)) as pool:
+            results = list(tqdm(pool.map(_mean_metrics, *zip(*args)), total=len(args),
+                                desc=f"tune {controller}", disable=not progress))
+    ref = results[0]
     trials = []
-    for values in tqdm(combos, desc=f"tune {controller} on {task.name}", disable=not progress):
-        gains = {**(fixed or {}), **dict(zip(names, map(float, values)))}
-        m = mean_metrics(make_baseline(controller, gains=gains))
+    for gains, m in zip(gain_sets, results[1:]):
         trials.append({"gains": gains, "cost": _cost(m, ref), "oop_rms": m["oop_rms"],
                        "torsion_rms": m["torsion_rms"], "terminated": m["terminated"]})
         log.info("%s %s: J %.3f (OOP RMS %.1f, torsion RMS %.2f)", controller, gains,
                  trials[-1]["cost"], m["oop_rms"], m["torsion_rms"])
-    env.close()
     best = min(trials, key=lambda t: t["cost"])
     return {"gains": best["gains"], "cost": best["cost"], "open_loop": ref, "trials": trials,
             "seeds": list(seeds), "duration": duration}
