@@ -1,6 +1,7 @@
 """Copy a finished (or checkpointed) training run into ``training/policies/<task>/<algo>/``.
 
     python training/package.py runs/HALE-VK-regular/sac [--commit 7a6ece9] [--last]
+        [--checkpoint N]
 
 Ships ``model.zip`` (the best validation model, or the last one with ``--last``), its
 ``vecnormalize.pkl``, ``config.toml``, ``meta.json`` (algo, task, residual base and gains,
@@ -28,6 +29,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("run")
     p.add_argument("--last", action="store_true", help="ship the last model, not the best")
+    p.add_argument("--checkpoint", type=int, default=None,
+                   help="ship checkpoints/model_<N>_steps (a run stopped before its end)")
     p.add_argument("--commit", default=None, help="commit the run was trained at")
     p.add_argument("--dest", default=None, help="default training/policies/<task>/<algo>")
     args = p.parse_args(argv)
@@ -37,7 +40,13 @@ def main(argv=None) -> int:
     dest = Path(args.dest or Path(__file__).resolve().parent / "policies" / task / algo)
     dest.mkdir(parents=True, exist_ok=True)
     best = run / "best_model.zip"
-    if best.exists() and (run / "best_vecnormalize.pkl").exists() and not args.last:
+    if args.checkpoint is not None:
+        ck = run / "checkpoints"
+        shutil.copy(ck / f"model_{args.checkpoint}_steps.zip", dest / "model.zip")
+        shutil.copy(ck / f"model_vecnormalize_{args.checkpoint}_steps.pkl",
+                    dest / "vecnormalize.pkl")
+        which = f"checkpoint at {args.checkpoint} steps"
+    elif best.exists() and (run / "best_vecnormalize.pkl").exists() and not args.last:
         shutil.copy(best, dest / "model.zip")
         shutil.copy(run / "best_vecnormalize.pkl", dest / "vecnormalize.pkl")
         which = "best validation return"
@@ -61,7 +70,8 @@ def main(argv=None) -> int:
         if (run / "residual.json").exists() else cfg.get("residual")
     meta = {"algo": algo, "task": task, "label": f"{algo}" + ("-residual" if residual else ""),
             "residual": residual, "model": which, "commit": args.commit or summary.get("commit"),
-            "timesteps": summary.get("timesteps"), "wall_s": summary.get("wall_s_total"),
+            "timesteps": args.checkpoint or summary.get("timesteps"),
+            "wall_s": summary.get("wall_s_total"),
             "command": f"python training/train.py training/configs/{task}_{algo}.toml"}
     (dest / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
     plot_learning_curve(run, dest / "learning_curve.png", title=f"{task} {algo.upper()}")

@@ -8,8 +8,8 @@ statistics synced) and keeps the best model. The output folder gets ``config.tom
 ``monitor.csv`` (per training episode), ``progress.csv`` (SB3's logger), ``evaluations.npz``,
 ``checkpoints/`` (model, VecNormalize and, for SAC, the replay buffer), ``best_model.zip``,
 ``model.zip`` + ``vecnormalize.pkl`` (last), ``train_summary.json`` and ``learning_curve.png``.
-Training stops at ``total_timesteps`` or after ``max_wall_s`` seconds; ``--resume`` continues
-from the newest checkpoint. ``package.py`` copies the best model into ``training/policies``.
+Training stops at ``total_timesteps``, after ``max_wall_s`` seconds or on SIGTERM (``kill PID``:
+it saves the model and statistics first); ``--resume`` continues from the newest checkpoint. ``package.py`` copies the best model into ``training/policies``.
 
 Config sections: ``[task]`` name; ``[algo]`` name ("ppo" | "sac"), total_timesteps,
 max_wall_s, seed, torch_threads; ``[residual]`` base (a baseline name) and scale, or omit for
@@ -24,6 +24,7 @@ import argparse
 import json
 import re
 import shutil
+import signal
 import sys
 import time
 import tomllib
@@ -149,9 +150,12 @@ def main(argv=None) -> int:
     ev = cfg.get("eval", {})
     t0 = time.perf_counter()
 
+    stop = []
+    signal.signal(signal.SIGTERM, lambda *_: stop.append(True))   # kill PID: save, then exit
+
     class WallClock(BaseCallback):
         def _on_step(self) -> bool:
-            return time.perf_counter() - t0 < max_wall
+            return not stop and time.perf_counter() - t0 < max_wall
 
     class SaveStats(BaseCallback):
         """On a new best validation return, keep the VecNormalize statistics beside it."""

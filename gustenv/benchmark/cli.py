@@ -22,7 +22,11 @@ def _cmd_benchmark(args) -> int:
                          seeds=_seeds(args.seeds) if args.seeds else None,
                          duration=args.duration, output_dir=args.output,
                          progress=not args.quiet, workers=args.workers,
+                         fly_only=args.fly_only,
                          command="gustenv " + " ".join(shlex.quote(a) for a in sys.argv[1:]))
+    if args.fly_only:
+        print(f"flew the episodes into {args.output}/episodes")
+        return 0
     print(f"{'controller':<40} {'OOP RMS':>9} {'change':>8} {'torsion RMS':>12} "
           f"{'change':>8} {'max dz':>7} {'term.':>6}")
     for r in rows:
@@ -42,8 +46,9 @@ def add_benchmark_command(subparsers):
                               "a leaderboard")
     p.add_argument("--task", required=True, help=" | ".join(TASKS))
     p.add_argument("--controllers", default="none,load_feedback",
-                   help=f"comma-separated baselines ({', '.join(BASELINES)}) and/or policy "
-                   f"folders (training/policies/<task>/<algo>)")
+                   help=f"comma-separated baselines ({', '.join(BASELINES)}; gains as "
+                   f"load_feedback@k_oop=2) and/or policy folders "
+                   f"(training/policies/<task>/<algo>)")
     p.add_argument("--episodes", type=int, default=None, help="first N seeds (default all)")
     p.add_argument("--seeds", default=None, help="comma-separated seeds (default the task's "
                    "test seeds)")
@@ -51,5 +56,8 @@ def add_benchmark_command(subparsers):
     p.add_argument("-o", "--output", default="leaderboard", help="output folder")
     p.add_argument("--workers", type=int, default=1,
                    help="processes flying episodes in parallel (default 1)")
+    p.add_argument("--fly-only", action="store_true",
+                   help="only fly and cache these controllers' episodes (no open loop, no "
+                   "leaderboard): split one run over several processes")
     p.set_defaults(func=_cmd_benchmark)
     return p

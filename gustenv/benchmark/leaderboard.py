@@ -123,7 +123,8 @@ def _fly_job(task_name, entry, seed, duration, overrides, path, key) -> str:
 def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
                   duration: float | None = None, output_dir="leaderboard",
                   env_overrides: dict | None = None, progress: bool = True,
-                  command: str | None = None, workers: int = 1) -> list[dict]:
+                  command: str | None = None, workers: int = 1,
+                  fly_only: bool = False) -> list[dict]:
     """Fly the protocol and write the leaderboard (see the module docstring).
 
     Parameters
@@ -147,6 +148,9 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
         The command line to print in ``leaderboard.md``.
     workers : int
         Fly the episodes not already in ``output_dir/episodes`` in this many processes.
+    fly_only : bool
+        Only fly and cache the episodes of ``controllers`` (open loop is not added) and
+        write nothing else: splits one leaderboard over several runs; returns [].
 
     Returns
     -------
@@ -165,9 +169,10 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
     if not seeds:
         raise ValueError("no seeds to fly")
     entries = [c.strip() for c in controllers if c.strip()]
-    if "none" in entries:
-        entries.remove("none")
-    entries.insert(0, "none")
+    if not fly_only:
+        if "none" in entries:
+            entries.remove("none")
+        entries.insert(0, "none")
     overrides = dict(env_overrides or {})
     env = task.make_env(duration, **overrides)
     resolved = [(e, *resolve_controller(e, task, env)) for e in entries]
@@ -196,6 +201,15 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
                 fut.result()
                 bar.update()
         jobs = {}
+    if fly_only:
+        for label, seed in jobs:
+            job = jobs[(label, seed)]
+            _save(job[5], job[6], fly_episode(env, dict((r[1], r[2]) for r in resolved)[label],
+                                              seed))
+            bar.update()
+        bar.close()
+        env.close()
+        return []
     for entry, label, ctrl in resolved:
         histories[label] = []
         for seed in seeds:

@@ -158,13 +158,35 @@ class PolicyController:
         return combine(self.base(env, obs), act, self.scale)
 
 
-def resolve_controller(entry: str, task, env):
-    """``(label, controller)`` of a benchmark entry: a baseline name or a policy folder.
+def _parse_gains(entry: str) -> tuple[str, dict]:
+    name, *parts = entry.split("@")
+    gains = {}
+    for part in parts:
+        key, sep, value = part.partition("=")
+        try:
+            gains[key.strip()] = float(value)
+        except ValueError:
+            sep = ""
+        if not sep or not key.strip():
+            raise ValueError(f"controller {entry!r}: gains are written name@gain=value[@...], "
+                             f"e.g. load_feedback@k_oop=2; got {part!r}")
+    return name, gains
 
-    ValueError lists the baselines when ``entry`` is neither.
+
+def resolve_controller(entry: str, task, env):
+    """``(label, controller)`` of a benchmark entry: a baseline name (optionally with gains,
+    ``load_feedback@k_oop=2@k_q=1``: the named gains replace the task's tuned ones) or a
+    policy folder. ValueError lists the baselines when ``entry`` is neither.
     """
-    if entry in BASELINES:
-        return entry, make_baseline(entry, get_task(task))
+    name, gains = _parse_gains(entry) if "@" in entry else (entry, None)
+    if name in BASELINES:
+        base = make_baseline(name, get_task(task))
+        if gains:
+            try:
+                base = make_baseline(name, gains={**base.gains, **gains})
+            except TypeError as err:
+                raise ValueError(f"controller {entry!r}: {err}") from None
+        return entry, base
     path = Path(entry)
     if path.is_dir():
         ctrl = PolicyController(path, env)
