@@ -18,11 +18,13 @@ actuators + preview (28 entries):
 ``HALE-VK-severe``
     The same, severe case (U10 4.74 m/s, TI 12.7 %).
 ``HALE-Kaimal-severe``
-    2D Kaimal-IEC, severe case, on a plane widened to y in [-70, 70] m (41 points, 3.5 m) and
+    2D Kaimal-IEC, severe case, on a plane widened to y in [-240, 240] m (121 points, 4 m) and
     z in [2.5, 30] m (12 points, 2.5 m), 120 s record (periodic over 570 m). The default 50 m
-    plane is left after ~11 s of severe flight (the wing tip drifts past y = 25 m); 70 m
-    covers a 30 s episode's drift (~25 m) plus the 16 m semi-span with margin. The spacing is
-    coarser than the paper's 1.6 m so a box synthesises in seconds.
+    plane is left after ~11 s of severe flight, and a +-70 m plane still truncated two of
+    three open-loop test episodes at 17-22 s: the aircraft yaws by up to ~36 deg, so it
+    crosses the air at up to 10 sin(36 deg) = 5.9 m/s sideways (176 m in 30 s), and the 40 m
+    preview point and the 16 m semi-span come on top. The spacing is coarser than the paper's
+    1.6 m so the box stays cheap.
 """
 
 from __future__ import annotations
@@ -129,7 +131,7 @@ class Task:
 
 
 def _kaimal_plane():
-    return dict(y=tuple(np.linspace(-70.0, 70.0, 41)), z=tuple(np.linspace(2.5, 30.0, 12)),
+    return dict(y=tuple(np.linspace(-240.0, 240.0, 121)), z=tuple(np.linspace(2.5, 30.0, 12)),
                 duration=120.0)
 
 
@@ -139,7 +141,7 @@ TASKS = {t.name: t for t in (
     Task("HALE-VK-severe", "vonkarman", "severe",
          description="1D von Karman, severe case (U10 4.74 m/s, TI 12.7 %), 30 s"),
     Task("HALE-Kaimal-severe", "kaimal", "severe", turbulence_options=_kaimal_plane(),
-         description="2D Kaimal-IEC, severe case, 140 m x 27.5 m plane, 30 s"),
+         description="2D Kaimal-IEC, severe case, 480 m x 27.5 m plane, 30 s"),
 )}
 
 

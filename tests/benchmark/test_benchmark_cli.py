@@ -82,3 +82,18 @@ def test_policy_folders(tmp_path, small_overrides, cache_env):
         run_benchmark("HALE-VK-regular", [str(bad)], episodes=1, duration=0.25,
                       output_dir=tmp_path / "lb2", env_overrides=small_overrides,
                       progress=False)
+
+
+def test_baseline_entries_with_gains():
+    """`load_feedback@k_oop=2` is load feedback with k_oop = 2 and the other gains as tuned;
+    malformed or unknown gains are ValueErrors naming the entry."""
+    from gustenv.benchmark import make_baseline, resolve_controller
+
+    label, ctrl = resolve_controller("load_feedback@k_oop=2", "HALE-VK-regular", None)
+    tuned = make_baseline("load_feedback", "HALE-VK-regular").gains
+    assert label == "load_feedback@k_oop=2"
+    assert ctrl.gains == {**tuned, "k_oop": 2.0} and ctrl.k_oop == 2.0
+    with pytest.raises(ValueError, match="name@gain=value"):
+        resolve_controller("load_feedback@k_oop", "HALE-VK-regular", None)
+    with pytest.raises(ValueError, match="k_x"):
+        resolve_controller("load_feedback@k_x=1", "HALE-VK-regular", None)

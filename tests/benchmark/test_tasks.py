@@ -40,14 +40,15 @@ def test_env_draws_the_published_realisation(small_overrides, cache_env):
 
 
 def test_kaimal_plane_covers_the_episode():
-    """The severe Kaimal plane is wider than the 16 m semi-span plus the drift of a 30 s
-    episode (~0.8 m/s: the default 50 m plane's tip edge y = 25 m is reached after ~11 s, i.e.
-    (25 - 16) m / 11 s), and its x period U(z_ref) * record exceeds the 300 m of air the
-    aircraft crosses at 10 m/s airspeed in 30 s, so no episode is truncated or repeats wind."""
+    """The severe Kaimal plane is wider than the lateral reach of a 30 s episode: the open-loop
+    test flights yaw by up to ~36 deg (measured on a +-70 m plane, which they left after
+    17-22 s), so the aircraft crosses the air sideways at up to 10 m/s sin(36 deg), plus the
+    40 m preview point ahead and the 16 m semi-span; the x period U(z_ref) * record exceeds
+    the 300 m of air crossed at 10 m/s in 30 s, so no episode repeats its wind."""
     task = TASKS["HALE-Kaimal-severe"]
     y, z = np.asarray(task.turbulence_options["y"]), np.asarray(task.turbulence_options["z"])
-    drift = (25.0 - 16.0) / 11.0 * task.duration
-    assert y.min() <= -(16.0 + drift) and y.max() >= 16.0 + drift
+    reach = 10.0 * np.sin(np.deg2rad(36.0)) * task.duration + 40.0 + 16.0
+    assert y.min() <= -reach and y.max() >= reach
     assert z.min() < 10.0 - 3.0 and z.max() > 10.0 + 10.0
     c = CASES["severe"]
     period = float(log_profile(10.0, c.z0, c.u_star)) * task.turbulence_options["duration"]

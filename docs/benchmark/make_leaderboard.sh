@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Regenerate the committed leaderboards (docs/benchmark/<task>/) on the first 3 test seeds.
+# Episodes are cached in <task>/episodes/ (git-ignored), so the run can be split over
+# processes (--fly-only) and resumed; the final call writes leaderboard.md/.csv and the plots.
+# Cost: ~25 s of CPU per 30 s episode on a free core; 8 controllers x 3 seeds per task.
+set -euo pipefail
+export OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
+for task in HALE-VK-regular HALE-Kaimal-severe; do
+  ctrl="none,pitch_damper,load_feedback,load_feedback@k_oop=2,preview"
+  for p in training/policies/$task/*/; do [ -f "$p/model.zip" ] && ctrl="$ctrl,${p%/}"; done
+  nice -n 10 gustenv benchmark --task "$task" --controllers "$ctrl" --episodes 3 \
+      --workers "${WORKERS:-4}" -o "docs/benchmark/$task"
+done
