@@ -1,0 +1,239 @@
+"""numba kernels of the Mann (1994) uniform-shear spectral tensor and its FFT stencil.
+
+One implementation of the law: :func:`sheared_sqrt` builds the 3 x 3 matrix ``A(k)`` with
+``A A^T = Phi(k)`` (the sheared tensor for ``alpha eps^(2/3) = 1``); the stencil kernel
+:func:`fill_slab` and the NumPy-level functions of :mod:`gustenv.wind.mann_tensor` all call it.
+
+Conventions (Mann 1994 JFM 273, eqs. 2.4, 3.13-3.16; Mann 1998 PEM 13, eq. 7):
+wavevector ``k = (k1, k2, k3)`` [rad/m] along frame G's x (mean wind), y, z; the mean shear is
+``dU/dz > 0``; ``beta = Gamma * tau(|k| L)`` the non-dimensional eddy lifetime; the
+"initial" wavevector is ``k0 = (k1, k2, k3 + beta k1)``; the isotropic von Kármán energy
+spectrum ``E(k) = L^(5/3) (kL)^4 / (1 + (kL)^2)^(17/6)``.
+
+The eddy lifetime needs the Gauss hypergeometric function; it is tabulated once (log-log,
+uniform in ``log(kL)``) by :mod:`gustenv.wind.mann_tensor` and interpolated here.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+_FOUR_PI = 4.0 * np.pi
+
+
+@njit(cache=True)
+def lifetime(kl, log_kl0, dlog, log_tau):
+    """Non-dimensional eddy lifetime ``tau(kL) = (kL)^(-2/3) / sqrt(2F1(1/3, 17/6; 4/3;
+    -(kL)^-2))``, log-log interpolated (linear extrapolation outside the table: there tau
+    follows its power laws (kL)^-1 and (kL)^-2/3 to table precision)."""
+    s = (np.log(kl) - log_kl0) / dlog
+    n = log_tau.size
+    i = int(np.floor(s))
+    if i < 0:
+        i = 0
+    elif i > n - 2:
+        i = n - 2
+    f = s - i
+    return np.exp(log_tau[i] * (1.0 - f) + log_tau[i + 1] * f)
+
+
+@njit(cache=True)
+def sheared_sqrt(k1, k2, k3, L, gamma, log_kl0, dlog, log_tau, out):
+    """``A`` with ``A A^T = Phi_ij(k)`` of the uniform-shear tensor, alpha eps^(2/3) = 1.
+
+    ``out`` (3, 3) float64 is filled (rows: u, v, w; columns: the three white-noise inputs).
+    ``k = 0`` gives zeros. Units: ``A`` in m^(7/3)/s... per unit alpha eps^(2/3); ``Phi`` in
+    m^(5/3) * m^3 so that ``sum Phi dk^3 = variance / (alpha eps^(2/3))``.
+    """
+    ksq = k1 * k1 + k2 * k2 + k3 * k3
+    if ksq == 0.0:
+        for i in range(3):
+            for j in range(3):
+                out[i, j] = 0.0
+        return
+    kk = np.sqrt(ksq)
+    beta = gamma * lifetime(kk * L, log_kl0, dlog, log_tau) if gamma > 0.0 else 0.0
+    k30 = k3 + beta * k1
+    k0sq = k1 * k1 + k2 * k2 + k30 * k30
+    k0l = np.sqrt(k0sq) * L
+    energy = L ** (5.0 / 3.0) * k0l ** 4 / (1.0 + k0l * k0l) ** (17.0 / 6.0)
+    s = np.sqrt(energy / _FOUR_PI) / k0sq
+    khsq = k1 * k1 + k2 * k2
+    if beta == 0.0 or khsq == 0.0:
+        zeta1 = 0.0
+        zeta2 = 0.0
+    elif k1 == 0.0:
+        zeta1 = -beta        # limit k1 -> 0 of C1 - (k2/k1) C2
+        zeta2 = 0.0
+    else:
+        kh = np.sqrt(khsq)
+        c1 = beta * k1 * k1 * (k0sq - 2.0 * k30 * k30 + beta * k1 * k30) / (ksq * khsq)
+        # arctan(k30/kh) - arctan(k3/kh), on the right branch for any beta
+        ang = np.arctan2(beta * k1 * kh, k0sq - beta * k1 * k30)
+        c2 = k2 * k0sq / (khsq * kh) * ang
+        zeta1 = c1 - k2 / k1 * c2
+        zeta2 = k2 / k1 * c1 + c2
+    r = k0sq / ksq
+    # isotropic rows s * (k0 x n): (0, k30, -k2), (-k30, 0, k1), (k2, -k1, 0), then distorted
+    out[0, 0] = s * zeta1 * k2
+    out[0, 1] = s * (k30 - zeta1 * k1)
+    out[0, 2] = -s * k2
+    out[1, 0] = s * (zeta2 * k2 - k30)
+    out[1, 1] = -s * zeta2 * k1
+    out[1, 2] = s * k1
+    out[2, 0] = s * r * k2
+    out[2, 1] = -s * r * k1
+    out[2, 2] = 0.0
+
+
+@njit(cache=True)
+def sheared_sqrt_many(k, L, gamma, log_kl0, dlog, log_tau):
+    """:func:`sheared_sqrt` at many wavevectors ``k`` (n, 3) -> (n, 3, 3)."""
+    n = k.shape[0]
+    out = np.empty((n, 3, 3))
+    for i in range(n):
+        sheared_sqrt(k[i, 0], k[i, 1], k[i, 2], L, gamma, log_kl0, dlog, log_tau, out[i])
+    return out
+
+
+@njit(cache=True)
+def _cholesky3(a, c):
+    """Lower Cholesky factor ``c`` of the symmetric positive semi-definite 3 x 3 ``a``.
+
+    A zero pivot (rank-deficient ``a``, to round-off) gives a zero column: still an exact
+    factor ``c c^T = a`` of a semi-definite matrix.
+    """
+    tol = 1e-12 * (a[0, 0] + a[1, 1] + a[2, 2])
+    for j in range(3):
+        d = a[j, j]
+        for m in range(j):
+            d -= c[j, m] * c[j, m]
+        if d > tol:
+            piv = np.sqrt(d)
+        else:
+            piv = 0.0
+        c[j, j] = piv
+        for i in range(j + 1, 3):
+            v = a[i, j]
+            for m in range(j):
+                v -= c[i, m] * c[j, m]
+            c[i, j] = v / piv if piv > 0.0 else 0.0
+        for i in range(j):
+            c[i, j] = 0.0
+
+
+@njit(cache=True)
+def fill_slab(spec, iz, kz, ky, dk1, L, gamma, log_kl0, dlog, log_tau, noise, radius,
+              nodes, weights, max_tiles, dk2, dk3, cov):
+    """Fourier coefficients of one kz-slab of a Mann box, and their expected covariance.
+
+    Parameters
+    ----------
+    spec : complex64 (3, nz, ny, nkx)
+        Spectrum of u, v, w (rfft layout along x); slab ``iz`` is written.
+    iz : int
+        Slab index; ``kz = k3`` of the slab [rad/m].
+    ky : float64 (ny,)
+        k2 of every row [rad/m] (``numpy.fft.fftfreq`` order; NaN marks a Nyquist row,
+        left at zero).
+    dk1 : float
+        k1 spacing [rad/m]; column ``j`` has ``k1 = j dk1`` (the last column is zeroed when
+        it is the Nyquist one: pass ``nkx`` columns to fill in ``noise``).
+    noise : float32 (ny, nkx_fill, 6)
+        Standard normal numbers: real and imaginary parts of three complex white noises.
+    radius : float
+        Cells with ``|k| < radius`` get the sub-grid correction: the tensor averaged over the
+        (k2, k3) cell with the Gauss-Legendre ``nodes``, ``weights`` (on [-1, 1]), factored by
+        Cholesky. The 3 x 3 cells around the k1 axis are tiled into up to ``max_tiles`` squared
+        sub-cells (about ``max(dk2, dk3) / k1`` per side), each with those Gauss points.
+    dk2, dk3 : float
+        Cell size in k2, k3 [rad/m].
+    cov : float64 (nkx_fill, 3, 3)
+        Incremented, per k1 column, by the covariance of u, v, w the slab contributes
+        (alpha eps^(2/3) = 1): summed over columns, the box's expected covariance; column j
+        over ``2 dk1`` (j > 0), the box's expected two-sided one-point spectra at k1 = j dk1.
+    """
+    ny = ky.shape[0]
+    nfill = noise.shape[1]
+    vol = dk1 * dk2 * dk3
+    a = np.empty((3, 3))
+    phi = np.empty((3, 3))
+    c = np.empty((3, 3))
+    nq = nodes.shape[0]
+    for iy in range(ny):
+        k2 = ky[iy]
+        if np.isnan(k2):
+            continue
+        for j in range(nfill):
+            k1 = j * dk1
+            if j == 0 and k2 == 0.0 and kz == 0.0:
+                continue                       # the box mean: zero-mean fluctuations
+            ksq = k1 * k1 + k2 * k2 + kz * kz
+            if ksq < radius * radius:
+                # cells on the k1 axis hold a feature of width ~k1: tile them finer
+                m = 1
+                if abs(k2) <= 1.01 * dk2 and abs(kz) <= 1.01 * dk3:
+                    m = max_tiles
+                    if k1 > 0.0:
+                        m = min(max_tiles, max(1, int(np.ceil(max(dk2, dk3) / k1))))
+                for p in range(3):
+                    for q in range(3):
+                        phi[p, q] = 0.0
+                for ta in range(m):
+                    ca = k2 + dk2 * ((ta + 0.5) / m - 0.5)
+                    for tb in range(m):
+                        cb = kz + dk3 * ((tb + 0.5) / m - 0.5)
+                        for qa in range(nq):
+                            for qb in range(nq):
+                                w = 0.25 * weights[qa] * weights[qb] / (m * m)
+                                sheared_sqrt(k1, ca + 0.5 * dk2 * nodes[qa] / m,
+                                             cb + 0.5 * dk3 * nodes[qb] / m,
+                                             L, gamma, log_kl0, dlog, log_tau, a)
+                                for p in range(3):
+                                    for q in range(p + 1):
+                                        phi[p, q] += w * (a[p, 0] * a[q, 0] + a[p, 1] * a[q, 1]
+                                                          + a[p, 2] * a[q, 2])
+                for p in range(3):
+                    for q in range(p):
+                        phi[q, p] = phi[p, q]
+                _cholesky3(phi, c)
+            else:
+                sheared_sqrt(k1, k2, kz, L, gamma, log_kl0, dlog, log_tau, c)
+            # the k1 = 0 plane is Hermitian-projected by the real inverse FFT (half the power):
+            # sqrt(2) restores it; other columns stand for k and -k (twice the power)
+            amp = np.sqrt(vol * 2.0 * 0.5) if j == 0 else np.sqrt(vol * 0.5)
+            pair = 1.0 if j == 0 else 2.0
+            nr = noise[iy, j]
+            for p in range(3):
+                re = c[p, 0] * nr[0] + c[p, 1] * nr[2] + c[p, 2] * nr[4]
+                im = c[p, 0] * nr[1] + c[p, 1] * nr[3] + c[p, 2] * nr[5]
+                spec[p, iz, iy, j] = complex(amp * re, amp * im)
+                for q in range(p + 1):
+                    v = pair * vol * (c[p, 0] * c[q, 0] + c[p, 1] * c[q, 1] + c[p, 2] * c[q, 2])
+                    cov[j, p, q] += v
+                    if q != p:
+                        cov[j, q, p] += v
+
+
+@njit(cache=True)
+def integrate_plane(k1s, nodes, weights, g, L, gamma, log_kl0, dlog, log_tau):
+    """``sum_ab w_a w_b g_a Phi(k1, nodes_a, nodes_b)`` for every k1 -> (n, 3, 3): quadrature
+    of the tensor over the (k2, k3) plane, with a factor ``g`` (n_nodes,) depending on k2."""
+    out = np.zeros((k1s.shape[0], 3, 3))
+    a = np.empty((3, 3))
+    m = nodes.shape[0]
+    for i in range(k1s.shape[0]):
+        for ia in range(m):
+            wa = weights[ia] * g[ia]
+            for ib in range(m):
+                sheared_sqrt(k1s[i], nodes[ia], nodes[ib], L, gamma, log_kl0, dlog, log_tau, a)
+                w = wa * weights[ib]
+                for p in range(3):
+                    for q in range(p + 1):
+                        out[i, p, q] += w * (a[p, 0] * a[q, 0] + a[p, 1] * a[q, 1]
+                                             + a[p, 2] * a[q, 2])
+        for p in range(3):
+            for q in range(p):
+                out[i, q, p] = out[i, p, q]
+    return out
