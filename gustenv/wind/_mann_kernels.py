@@ -19,32 +19,33 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-_FOUR_PI = 4.0 * np.pi
+_INV_SQRT_FOUR_PI = 1.0 / np.sqrt(4.0 * np.pi)
 
 
 @njit(cache=True)
-def lifetime(kl, log_kl0, dlog, log_tau):
+def lifetime(log_kl, log_kl0, dlog, tau):
     """Non-dimensional eddy lifetime ``tau(kL) = (kL)^(-2/3) / sqrt(2F1(1/3, 17/6; 4/3;
-    -(kL)^-2))``, log-log interpolated (linear extrapolation outside the table: there tau
-    follows its power laws (kL)^-1 and (kL)^-2/3 to table precision)."""
-    s = (np.log(kl) - log_kl0) / dlog
-    n = log_tau.size
-    i = int(np.floor(s))
-    if i < 0:
-        i = 0
-    elif i > n - 2:
-        i = n - 2
+    -(kL)^-2))`` at ``log(kL)``, interpolated linearly in log(kL) from the table ``tau``;
+    outside the table its power laws ``(kL)^-1`` (below) and ``(kL)^(-2/3)`` (above)."""
+    s = (log_kl - log_kl0) / dlog
+    n = tau.size
+    if s < 0.0:
+        return tau[0] * np.exp(-s * dlog)
+    if s >= n - 1:
+        return tau[n - 1] * np.exp(-(2.0 / 3.0) * (s - (n - 1)) * dlog)
+    i = int(s)
     f = s - i
-    return np.exp(log_tau[i] * (1.0 - f) + log_tau[i + 1] * f)
+    return tau[i] * (1.0 - f) + tau[i + 1] * f
 
 
 @njit(cache=True)
-def sheared_sqrt(k1, k2, k3, L, gamma, log_kl0, dlog, log_tau, out):
-    """``A`` with ``A A^T = Phi_ij(k)`` of the uniform-shear tensor, alpha eps^(2/3) = 1.
+def sheared_sqrt(k1, k2, k3, gamma, log_kl0, dlog, tau, out):
+    """``A`` with ``A A^T = Phi_ij(k)`` of the uniform-shear tensor for L = 1 and
+    alpha eps^(2/3) = 1, at the non-dimensional wavevector ``k L``.
 
     ``out`` (3, 3) float64 is filled (rows: u, v, w; columns: the three white-noise inputs).
-    ``k = 0`` gives zeros. Units: ``A`` in m^(7/3)/s... per unit alpha eps^(2/3); ``Phi`` in
-    m^(5/3) * m^3 so that ``sum Phi dk^3 = variance / (alpha eps^(2/3))``.
+    ``k = 0`` gives zeros. Dimensional: ``A(k) = sqrt(alpha eps^(2/3)) L^(11/6) A_1(k L)``,
+    ``Phi`` [m^5/s^2] such that ``sum Phi dk1 dk2 dk3`` is the velocity covariance.
     """
     ksq = k1 * k1 + k2 * k2 + k3 * k3
     if ksq == 0.0:
@@ -52,13 +53,11 @@ def sheared_sqrt(k1, k2, k3, L, gamma, log_kl0, dlog, log_tau, out):
             for j in range(3):
                 out[i, j] = 0.0
         return
-    kk = np.sqrt(ksq)
-    beta = gamma * lifetime(kk * L, log_kl0, dlog, log_tau) if gamma > 0.0 else 0.0
+    beta = gamma * lifetime(0.5 * np.log(ksq), log_kl0, dlog, tau) if gamma > 0.0 else 0.0
     k30 = k3 + beta * k1
     k0sq = k1 * k1 + k2 * k2 + k30 * k30
-    k0l = np.sqrt(k0sq) * L
-    energy = L ** (5.0 / 3.0) * k0l ** 4 / (1.0 + k0l * k0l) ** (17.0 / 6.0)
-    s = np.sqrt(energy / _FOUR_PI) / k0sq
+    # s = sqrt(E(k0) / 4 pi) / k0^2 with E = k0^4 / (1 + k0^2)^(17/6)
+    s = _INV_SQRT_FOUR_PI * (1.0 + k0sq) ** (-17.0 / 12.0)
     khsq = k1 * k1 + k2 * k2
     if beta == 0.0 or khsq == 0.0:
         zeta1 = 0.0
@@ -72,9 +71,10 @@ def sheared_sqrt(k1, k2, k3, L, gamma, log_kl0, dlog, log_tau, out):
         # arctan(k30/kh) - arctan(k3/kh), on the right branch for any beta
         ang = np.arctan2(beta * k1 * kh, k0sq - beta * k1 * k30)
         c2 = k2 * k0sq / (khsq * kh) * ang
-        zeta1 = c1 - k2 / k1 * c2
-        zeta2 = k2 / k1 * c1 + c2
-    r = k0sq / ksq
+        t = k2 / k1
+        zeta1 = c1 - t * c2
+        zeta2 = t * c1 + c2
+    sr = s * k0sq / ksq
     # isotropic rows s * (k0 x n): (0, k30, -k2), (-k30, 0, k1), (k2, -k1, 0), then distorted
     out[0, 0] = s * zeta1 * k2
     out[0, 1] = s * (k30 - zeta1 * k1)
@@ -82,18 +82,23 @@ def sheared_sqrt(k1, k2, k3, L, gamma, log_kl0, dlog, log_tau, out):
     out[1, 0] = s * (zeta2 * k2 - k30)
     out[1, 1] = -s * zeta2 * k1
     out[1, 2] = s * k1
-    out[2, 0] = s * r * k2
-    out[2, 1] = -s * r * k1
+    out[2, 0] = sr * k2
+    out[2, 1] = -sr * k1
     out[2, 2] = 0.0
 
 
 @njit(cache=True)
-def sheared_sqrt_many(k, L, gamma, log_kl0, dlog, log_tau):
-    """:func:`sheared_sqrt` at many wavevectors ``k`` (n, 3) -> (n, 3, 3)."""
+def sheared_sqrt_many(k, L, gamma, log_kl0, dlog, tau):
+    """Dimensional ``A(k)`` (alpha eps^(2/3) = 1) at wavevectors ``k`` (n, 3) [rad/m] ->
+    (n, 3, 3)."""
     n = k.shape[0]
     out = np.empty((n, 3, 3))
+    scale = L ** (11.0 / 6.0)
     for i in range(n):
-        sheared_sqrt(k[i, 0], k[i, 1], k[i, 2], L, gamma, log_kl0, dlog, log_tau, out[i])
+        sheared_sqrt(k[i, 0] * L, k[i, 1] * L, k[i, 2] * L, gamma, log_kl0, dlog, tau, out[i])
+        for p in range(3):
+            for q in range(3):
+                out[i, p, q] *= scale
     return out
 
 
@@ -124,7 +129,7 @@ def _cholesky3(a, c):
 
 
 @njit(cache=True)
-def fill_slab(spec, iz, kz, ky, dk1, L, gamma, log_kl0, dlog, log_tau, noise, radius,
+def fill_slab(spec, iz, kz, ky, dk1, L, gamma, log_kl0, dlog, tau, noise, radius,
               nodes, weights, max_tiles, dk2, dk3, cov):
     """Fourier coefficients of one kz-slab of a Mann box, and their expected covariance.
 
@@ -157,14 +162,18 @@ def fill_slab(spec, iz, kz, ky, dk1, L, gamma, log_kl0, dlog, log_tau, noise, ra
     ny = ky.shape[0]
     nfill = noise.shape[1]
     vol = dk1 * dk2 * dk3
+    lscale = L ** (11.0 / 6.0)
     a = np.empty((3, 3))
     phi = np.empty((3, 3))
     c = np.empty((3, 3))
     nq = nodes.shape[0]
-    for iy in range(ny):
+    # mirror symmetry y -> -y of the sheared flow: Phi(k1, -k2, k3) = R Phi(k1, k2, k3) R,
+    # R = diag(1, -1, 1), so row -k2 uses R C; each factor is computed once for the pair
+    for iy in range(ny // 2 + 1):
         k2 = ky[iy]
         if np.isnan(k2):
             continue
+        iy_mirror = (ny - iy) % ny
         for j in range(nfill):
             k1 = j * dk1
             if j == 0 and k2 == 0.0 and kz == 0.0:
@@ -187,9 +196,9 @@ def fill_slab(spec, iz, kz, ky, dk1, L, gamma, log_kl0, dlog, log_tau, noise, ra
                         for qa in range(nq):
                             for qb in range(nq):
                                 w = 0.25 * weights[qa] * weights[qb] / (m * m)
-                                sheared_sqrt(k1, ca + 0.5 * dk2 * nodes[qa] / m,
-                                             cb + 0.5 * dk3 * nodes[qb] / m,
-                                             L, gamma, log_kl0, dlog, log_tau, a)
+                                sheared_sqrt(k1 * L, (ca + 0.5 * dk2 * nodes[qa] / m) * L,
+                                             (cb + 0.5 * dk3 * nodes[qb] / m) * L,
+                                             gamma, log_kl0, dlog, tau, a)
                                 for p in range(3):
                                     for q in range(p + 1):
                                         phi[p, q] += w * (a[p, 0] * a[q, 0] + a[p, 1] * a[q, 1]
@@ -199,35 +208,48 @@ def fill_slab(spec, iz, kz, ky, dk1, L, gamma, log_kl0, dlog, log_tau, noise, ra
                         phi[q, p] = phi[p, q]
                 _cholesky3(phi, c)
             else:
-                sheared_sqrt(k1, k2, kz, L, gamma, log_kl0, dlog, log_tau, c)
+                sheared_sqrt(k1 * L, k2 * L, kz * L, gamma, log_kl0, dlog, tau, c)
             # the k1 = 0 plane is Hermitian-projected by the real inverse FFT (half the power):
             # sqrt(2) restores it; other columns stand for k and -k (twice the power)
-            amp = np.sqrt(vol * 2.0 * 0.5) if j == 0 else np.sqrt(vol * 0.5)
-            pair = 1.0 if j == 0 else 2.0
-            nr = noise[iy, j]
-            for p in range(3):
-                re = c[p, 0] * nr[0] + c[p, 1] * nr[2] + c[p, 2] * nr[4]
-                im = c[p, 0] * nr[1] + c[p, 1] * nr[3] + c[p, 2] * nr[5]
-                spec[p, iz, iy, j] = complex(amp * re, amp * im)
-                for q in range(p + 1):
-                    v = pair * vol * (c[p, 0] * c[q, 0] + c[p, 1] * c[q, 1] + c[p, 2] * c[q, 2])
-                    cov[j, p, q] += v
-                    if q != p:
-                        cov[j, q, p] += v
+            amp = lscale * (np.sqrt(vol) if j == 0 else np.sqrt(0.5 * vol))
+            pair = lscale * lscale * (vol if j == 0 else 2.0 * vol)
+            _emit(spec, cov, c, 1.0, noise[iy, j], iz, iy, j, amp, pair)
+            if iy_mirror != iy:
+                _emit(spec, cov, c, -1.0, noise[iy_mirror, j], iz, iy_mirror, j, amp, pair)
 
 
 @njit(cache=True)
-def integrate_plane(k1s, nodes, weights, g, L, gamma, log_kl0, dlog, log_tau):
+def _emit(spec, cov, c, sign_v, nr, iz, iy, j, amp, pair):
+    """Write ``amp * (R C) n`` into ``spec[:, iz, iy, j]`` (R flips v when ``sign_v = -1``)
+    and add ``pair * (R C)(R C)^T`` to ``cov[j]``."""
+    for p in range(3):
+        sp = sign_v if p == 1 else 1.0
+        re = sp * (c[p, 0] * nr[0] + c[p, 1] * nr[2] + c[p, 2] * nr[4])
+        im = sp * (c[p, 0] * nr[1] + c[p, 1] * nr[3] + c[p, 2] * nr[5])
+        spec[p, iz, iy, j] = complex(amp * re, amp * im)
+        for q in range(p + 1):
+            sq = sign_v if q == 1 else 1.0
+            v = sp * sq * pair * (c[p, 0] * c[q, 0] + c[p, 1] * c[q, 1] + c[p, 2] * c[q, 2])
+            cov[j, p, q] += v
+            if q != p:
+                cov[j, q, p] += v
+
+
+@njit(cache=True)
+def integrate_plane(k1s, nodes, weights, g, L, gamma, log_kl0, dlog, tau):
     """``sum_ab w_a w_b g_a Phi(k1, nodes_a, nodes_b)`` for every k1 -> (n, 3, 3): quadrature
-    of the tensor over the (k2, k3) plane, with a factor ``g`` (n_nodes,) depending on k2."""
+    of the tensor (alpha eps^(2/3) = 1) over the (k2, k3) plane [rad/m], with a factor
+    ``g`` (n_nodes,) depending on k2."""
     out = np.zeros((k1s.shape[0], 3, 3))
     a = np.empty((3, 3))
     m = nodes.shape[0]
+    scale = L ** (11.0 / 3.0)
     for i in range(k1s.shape[0]):
         for ia in range(m):
-            wa = weights[ia] * g[ia]
+            wa = weights[ia] * g[ia] * scale
             for ib in range(m):
-                sheared_sqrt(k1s[i], nodes[ia], nodes[ib], L, gamma, log_kl0, dlog, log_tau, a)
+                sheared_sqrt(k1s[i] * L, nodes[ia] * L, nodes[ib] * L, gamma, log_kl0, dlog,
+                             tau, a)
                 w = wa * weights[ib]
                 for p in range(3):
                     for q in range(p + 1):

@@ -64,6 +64,19 @@ def _wavenumbers(n: int, d: float):
     return k, 2.0 * np.pi / (n * d)
 
 
+def _inverse_fft(spec, shape, n_x: int):
+    """Real box (nz, ny, nx) float32 from its spectrum (kz, ky, n_x // 2 + 1) of a periodic
+    domain ``n_x`` long in x, ``norm="forward"``
+    (no 1/N: ``u = sum_k c_k exp(i k x)``). Axes are transformed one at a time and cropped to
+    the box as soon as they are done, so a doubled (non-periodic) axis costs only its own
+    transform."""
+    nx, ny, nz = shape
+    a = scipy.fft.ifft(spec, axis=0, norm="forward", overwrite_x=True, workers=1)[:nz]
+    a = scipy.fft.ifft(a, axis=1, norm="forward", overwrite_x=True, workers=1)[:, :ny]
+    a = scipy.fft.irfft(a, n=n_x, axis=2, norm="forward", overwrite_x=True, workers=1)
+    return np.ascontiguousarray(a[:, :, :nx])
+
+
 def synthesise_box(params: MannParameters, shape, spacing, periodic, rng: np.random.Generator,
                    stats: dict | None = None):
     """Zero-mean u, v, w float32 (nz, ny, nx) of a Mann box with ``alpha eps^(2/3) = 1``,
@@ -93,10 +106,7 @@ def synthesise_box(params: MannParameters, shape, spacing, periodic, rng: np.ran
                   nodes, weights, _MAX_TILES, dk2, dk3, cov)
     out = []
     for c in range(3):
-        full = scipy.fft.irfftn(spec[c], s=(kz_n, ky_n, kx_n), axes=(0, 1, 2), norm="forward",
-                                workers=1, overwrite_x=True)
-        out.append(np.ascontiguousarray(full[:shape[2], :shape[1], :shape[0]]))
-        del full
+        out.append(_inverse_fft(spec[c], shape, kx_n))
     del spec
     if stats is not None:
         k1 = np.arange(nfill) * dk1

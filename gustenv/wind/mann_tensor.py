@@ -32,13 +32,13 @@ _TABLE_POINTS = 3201
 
 @lru_cache(maxsize=1)
 def lifetime_table():
-    """``(log(kL)_0, dlog, log tau)``: the eddy lifetime tabulated uniformly in log(kL)."""
+    """``(log(kL)_0, dlog, tau)``: the eddy lifetime tabulated uniformly in log(kL)."""
     log_kl = np.linspace(*(np.log(10.0) * np.array(_TABLE_DECADES)), _TABLE_POINTS)
     kl = np.exp(log_kl)
     tau = kl ** (-2.0 / 3.0) / np.sqrt(hyp2f1(1.0 / 3.0, 17.0 / 6.0, 4.0 / 3.0, -kl ** -2.0))
     if not np.all(np.isfinite(tau)):
         raise RuntimeError("scipy.special.hyp2f1 returned non-finite eddy lifetimes")
-    return float(log_kl[0]), float(log_kl[1] - log_kl[0]), np.log(tau)
+    return float(log_kl[0]), float(log_kl[1] - log_kl[0]), tau
 
 
 @dataclass(frozen=True)
