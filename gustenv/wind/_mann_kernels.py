@@ -2,7 +2,7 @@
 
 One implementation of the law: :func:`sheared_sqrt` builds the 3 x 3 matrix ``A(k)`` with
 ``A A^T = Phi(k)`` (the sheared tensor for ``alpha eps^(2/3) = 1``); the stencil kernel
-:func:`fill_slab` and the NumPy-level functions of :mod:`gustenv.wind.mann_tensor` all call it.
+:func:`fill_slab` and the NumPy-level functions of :mod:`gustenv.wind.mann_model` call it.
 
 Conventions (Mann 1994 JFM 273, eqs. 2.4, 3.13-3.16; Mann 1998 PEM 13, eq. 7):
 wavevector ``k = (k1, k2, k3)`` [rad/m] along frame G's x (mean wind), y, z; the mean shear is
@@ -11,7 +11,7 @@ wavevector ``k = (k1, k2, k3)`` [rad/m] along frame G's x (mean wind), y, z; the
 spectrum ``E(k) = L^(5/3) (kL)^4 / (1 + (kL)^2)^(17/6)``.
 
 The eddy lifetime needs the Gauss hypergeometric function; it is tabulated once (log-log,
-uniform in ``log(kL)``) by :mod:`gustenv.wind.mann_tensor` and interpolated here.
+uniform in ``log(kL)``) by :mod:`gustenv.wind.mann_model` and interpolated here.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """3D Mann uniform-shear turbulence boxes by FFT (Mann 1994 JFM 273; Mann 1998 PEM 13).
 
 The box is the inverse FFT of ``A(k) n(k) sqrt(dk1 dk2 dk3)``, ``A A^T = Phi(k)`` the sheared
-spectral tensor (:mod:`gustenv.wind.mann_tensor`) and ``n`` complex white noise, so u, v and w
+spectral tensor (:mod:`gustenv.wind.mann_model`) and ``n`` complex white noise, so u, v and w
 are 3D-coherent, divergence-free and u-w correlated as the model says.
 
 Small boxes. A periodic box carries the tensor only at the grid wavenumbers; where the cell
@@ -27,7 +27,7 @@ import scipy.fft
 from gustenv.wind._mann_kernels import fill_slab
 from gustenv.wind.cases import TurbulenceCase, get_case, log_profile
 from gustenv.wind.field import GridField
-from gustenv.wind.mann_tensor import MannParameters, iec_mann_parameters, lifetime_table
+from gustenv.wind.mann_model import MannParameters, iec_mann_parameters, lifetime_table
 
 __all__ = ["mann", "MIN_LENGTH_X"]
 

@@ -125,7 +125,7 @@ def mann_spectra(k1, p: MannParameters):
 
     Direct quadrature of the tensor over the (k2, k3) plane (trapezoid in log|k|, 12 nodes per
     decade over 8 decades of |k| L): the isotropic closed form to 1e-5, Mann.rs'
-    ``mann_spectra`` to 0.5 % (tests/wind/test_mann.py).
+    ``mann_spectra`` to 1.5 % (its own quadrature runs high) (tests/wind/test_mann.py).
     """
     f = _plane_integrals(k1, p, lambda k2: np.ones_like(k2))
     return f[:, 0, 0], f[:, 1, 1], f[:, 2, 2], f[:, 0, 2]
