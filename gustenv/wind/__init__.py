@@ -13,6 +13,7 @@ from gustenv.wind.kaimal import default_grid, kaimal
 from gustenv.wind.mann import mann
 from gustenv.wind.mann_model import (MannParameters, iec_mann_parameters, mann_coherence,
                                       mann_spectra, mann_tensor, mann_variances)
+from gustenv.wind.readers import read_hawc2_box, read_turbsim_bts
 from gustenv.wind.spectra import (exp_coherence, iec_length_scales, kaimal_psd, mil_hdbk_1797,
                                   von_karman_psd)
 from gustenv.wind.vonkarman import von_karman
@@ -24,5 +25,5 @@ __all__ = [
     "von_karman", "kaimal", "default_grid", "one_minus_cosine_gust", "OneMinusCosineGust",
     "von_karman_psd", "kaimal_psd", "mil_hdbk_1797", "iec_length_scales", "exp_coherence",
     "mann", "MannParameters", "iec_mann_parameters", "mann_tensor", "mann_spectra",
-    "mann_coherence", "mann_variances",
+    "mann_coherence", "mann_variances", "read_turbsim_bts", "read_hawc2_box",
 ]

@@ -236,12 +236,18 @@ def _memmap_dataset(path: Path, ds) -> np.ndarray:
     return np.memmap(path, dtype=ds.dtype, mode="r", offset=offset, shape=ds.shape)
 
 
-def open_field(path, mode: str = "memmap", method: str = "linear") -> GridField:
-    """Open a gustenv.wind HDF5 file as a :class:`GridField`.
+def open_field(path, mode: str = "memmap", method: str = "linear", **reader_args) -> GridField:
+    """Open a wind field file as a :class:`GridField`, the reader picked by the file's form.
+
+    A gustenv.wind HDF5 file (DESIGN.md); a TurbSim full-field ``.bts`` (recognised by not
+    being HDF5; its header is validated); or, when ``path`` is a sequence of three files, a
+    HAWC2 Mann box (``reader_args``: ``shape``, ``spacing``, ``mean_wind``, ... of
+    :func:`gustenv.wind.readers.read_hawc2_box`). TurbSim and HAWC2 data are converted into
+    memory whatever ``mode``.
 
     Parameters
     ----------
-    path : str or Path
+    path : str or Path, or 3 paths
     mode : {"memmap", "ram"}
         ``memmap`` maps the data from disk; ``ram`` reads only the snapshots needed
         (two kept in memory).
@@ -250,6 +256,21 @@ def open_field(path, mode: str = "memmap", method: str = "linear") -> GridField:
     """
     if mode not in ("memmap", "ram"):
         raise ValueError(f"mode must be 'memmap' or 'ram'; got {mode!r}")
+    if not isinstance(path, (str, Path)):
+        from gustenv.wind.readers import read_hawc2_box
+
+        return read_hawc2_box(path, method=method, **reader_args)
+    if reader_args:
+        raise ValueError(f"open_field takes {sorted(reader_args)} only for HAWC2 boxes (a "
+                         f"sequence of three files); got the single file {path}")
+    if Path(path).is_file() and not h5py.is_hdf5(path):
+        from gustenv.wind.readers import read_turbsim_bts
+
+        try:
+            return read_turbsim_bts(path, method=method)
+        except FieldFormatError as exc:
+            raise FieldFormatError(f"{path} is not an HDF5 file (gustenv.wind) and not a "
+                                   f"readable TurbSim .bts: {exc}") from None
     head = read_header(path)
     if mode == "memmap":
         with h5py.File(head.path, "r") as f:
