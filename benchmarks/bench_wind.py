@@ -4,12 +4,21 @@ Run: ``python benchmarks/bench_wind.py`` (about a minute). Prints a markdown tab
 Targets: Kaimal 32 x 32 x 3, 250 s at 0.25 s, coherence on u <= 0.5 s (TurbSim 8.5-10.7 CPU-s),
 coherence on all three <= 1 s (TurbSim 32 s); >= 2 million trilinear lookups per second from
 a 4D field (SHARPy's reader ~2,000).
+
+``python benchmarks/bench_wind.py mann`` (issue 18; about 10 minutes, Mann.rs' large box alone
+takes 2.5 min): Mann boxes 4096 x 32 x 32 <= 2 s and 8192 x 64 x 64 <= 30 s on one core within
+4 GB, stencil included, >= 10x Mann.rs single-threaded (``parallel=False``) on the same boxes
+(L = 5.6 m, Gamma = 3.9, 1 m spacing, aperiodic y and z: Mann.rs' default). Ours: median of
+3 runs after a warm-up, each box's peak memory from a fresh process; Mann.rs: one run (stencil
++ one box).
 """
 
 from __future__ import annotations
 
+import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -58,5 +67,60 @@ def main():
     print(table(rows, ["case", "median", "other"]))
 
 
+MANN_BOXES = ((4096, 32, 32), (8192, 64, 64))
+
+
+def _mann_box(shape, seed=1):
+    from gustenv.wind.mann import synthesise_box
+    from gustenv.wind.mann_model import MannParameters
+
+    return synthesise_box(MannParameters(5.6, 3.9, 1.0), shape, (1.0, 1.0, 1.0),
+                          (True, False, False), np.random.default_rng(seed))
+
+
+def _peak_memory_gb(shape) -> float:
+    """Peak resident memory of a fresh process that synthesises one box [GB]."""
+    code = ("import sys; sys.path.insert(0, %r); import bench_wind, resource; "
+            "bench_wind._mann_box(%r); "
+            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
+            % (str(Path(__file__).parent), tuple(shape)))
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return int(out.stdout.split()[-1]) / 1e6
+
+
+def _mannrs_box(shape):
+    import mannrs
+
+    nx, ny, nz = shape
+    t0, c0 = time.perf_counter(), time.process_time()
+    st = mannrs.Stencil(L=5.6, gamma=3.9, Lx=float(nx), Ly=float(ny), Lz=float(nz), Nx=nx, Ny=ny,
+                        Nz=nz).build(parallel=False)
+    t1, c1 = time.perf_counter(), time.process_time()
+    st.turbulence(1.0, 1, parallel=False)
+    t2, c2 = time.perf_counter(), time.process_time()
+    return (t2 - t0, c2 - c0), (t1 - t0, c1 - c0)
+
+
+def main_mann():
+    rows = []
+    _mann_box((512, 16, 16))                    # numba compile / cache load
+    for shape in MANN_BOXES:
+        wall, cpu = median_time(lambda: _mann_box(shape), repeat=3)
+        mem = _peak_memory_gb(shape)
+        label = " x ".join(map(str, shape))
+        rows.append([f"Mann {label}, gustenv (stencil + box)", f"{wall:.2f} s",
+                     f"{cpu:.2f} CPU-s, peak {mem:.2f} GB"])
+        try:
+            (w_all, c_all), (w_st, c_st) = _mannrs_box(shape)
+        except ImportError:
+            rows.append([f"Mann {label}, Mann.rs parallel=False", "not installed", ""])
+            continue
+        rows.append([f"Mann {label}, Mann.rs parallel=False (stencil + box)", f"{w_all:.1f} s",
+                     f"{c_all:.1f} CPU-s (stencil {c_st:.1f}); ratio {c_all / cpu:.1f}x CPU"])
+    load = ", ".join(f"{v:.1f}" for v in __import__("os").getloadavg())
+    print(f"Machine: {machine()} (one thread); load average {load}\n")
+    print(table(rows, ["case", "median wall", "other"]))
+
+
 if __name__ == "__main__":
-    main()
+    main_mann() if sys.argv[1:] == ["mann"] else main()

@@ -102,8 +102,8 @@ def _info(args) -> int:
 
 
 def _wind_for(source: str, case: str, seed, duration: float):
-    """A wind object by name: none | vonkarman | kaimal | a gustenv.wind file path."""
-    from gustenv.wind import UniformWind, kaimal, open_field, von_karman
+    """A wind object by name: none | vonkarman | kaimal | mann | a wind file path."""
+    from gustenv.wind import UniformWind, kaimal, mann, open_field, von_karman
 
     if source == "none":
         return UniformWind()
@@ -111,6 +111,8 @@ def _wind_for(source: str, case: str, seed, duration: float):
         return von_karman(case, seed=seed, duration=max(250.0, duration))
     if source == "kaimal":
         return kaimal(case, seed=seed, duration=max(250.0, duration))
+    if source == "mann":
+        return mann(case, seed=seed)
     return open_field(source)
 
 
@@ -204,7 +206,7 @@ def build_parser() -> argparse.ArgumentParser:
     fly = sub.add_parser("fly", help="trim, then fly open loop through a wind field")
     fly.add_argument("--aircraft", default="flexible", choices=("flexible", "stiff", "sharpy"))
     fly.add_argument("--wind", default="vonkarman",
-                     help="none | vonkarman | kaimal | path to a gustenv.wind file")
+                     help="none | vonkarman | kaimal | mann | path to a gustenv.wind or .bts file")
     fly.add_argument("--case", default="regular", help="mild | regular | severe")
     fly.add_argument("--seed", type=int, default=None)
     fly.add_argument("--duration", type=float, default=120.0, help="[s]")

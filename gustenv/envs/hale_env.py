@@ -118,7 +118,7 @@ class HALEEnv(gym.Env):
     bending M_y, in-plane bending M_z, left wing mirrored). The preview samples the wind at the
     reference point's height along the nose's horizontal direction, like a nose lidar; the
     reference wind is U10 of ``case`` along +x ("none", "vonkarman"), the log-law U(altitude)
-    ("kaimal"), or the wind at the start point at t = 0 (files, LES, wind objects). When a
+    ("kaimal", "mann"), or the wind at the start point at t = 0 (files, LES, wind objects). When a
     preview point falls outside a non-periodic field the episode is truncated
     (``left_wind_field``) and that last observation's preview entries are 0. If an
     entry ever leaves its bound (a quantity not covered by a termination limit), the episode
@@ -170,7 +170,7 @@ class HALEEnv(gym.Env):
 
     | Argument | Default | Meaning |
     |----------|---------|---------|
-    | turbulence | "vonkarman" | "none" (steady mean wind U10 of ``case``), "vonkarman", "kaimal", "les", a field-file path, or a ``WindField`` |
+    | turbulence | "vonkarman" | "none" (steady mean wind U10 of ``case``), "vonkarman", "kaimal", "mann", "les", a field-file path (gustenv.wind HDF5 or TurbSim .bts), or a ``WindField`` |
     | case | "regular" | "mild", "regular" or "severe" (paper table 1) |
     | aircraft | "flexible" | "flexible", "stiff", "sharpy", an ``Aircraft`` or a ``CoupledModel`` |
     | duration | 120.0 | episode length [s] |
@@ -193,7 +193,7 @@ class HALEEnv(gym.Env):
     | actuator_rates_deg | None | dict channel -> rate limit [deg/s] (default the aircraft's) |
     | actuator_time_constant | 0.05 | first-order actuator lag [s]; 0 for a pure rate limit |
     | les_field | None | field file for "les", or a dict: path, offset_y (metres, "random" = one of the paper's 0, 10, 50, 200, -200 m drawn by the seed, or a sequence to draw from), start_x, mode, method |
-    | turbulence_options | None | keyword arguments of ``von_karman`` / ``kaimal`` / ``open_field`` |
+    | turbulence_options | None | keyword arguments of ``von_karman`` / ``kaimal`` / ``mann`` / ``open_field`` |
     | turbulence_pool | 16 | number of cached stochastic realisations (None: fresh seed every reset) |
     | wake_panels | 20 | UVLM wake rows (paper / SHARPy: 20) |
     | max_fsi, fsi_tol | 40, 1e-4 | FSI iterations and tolerance per physics step |
@@ -252,7 +252,7 @@ class HALEEnv(gym.Env):
         les = self._les_options(les_field, turbulence)
         self.les = les
         self.turbulence_name = (turbulence if isinstance(turbulence, str) and
-                                turbulence in ("none", "vonkarman", "kaimal", "les") else
+                                turbulence in ("none", "vonkarman", "kaimal", "mann", "les") else
                                 ("file" if isinstance(turbulence, (str, Path)) else "wind"))
         opts = dict(turbulence_options or {})
         if les is not None:
@@ -560,7 +560,7 @@ class HALEEnv(gym.Env):
     def _mean_wind(self, wind, x0) -> np.ndarray:
         if self.source.kind in ("none", "vonkarman"):
             return np.array([CASES[self.case].U10, 0.0, 0.0])
-        if self.source.kind == "kaimal":
+        if self.source.kind in ("kaimal", "mann"):
             return np.array([float(CASES[self.case].mean_wind(self.altitude)), 0.0, 0.0])
         return wind.velocity(np.array([[x0, self.offset_y, self.altitude]]), 0.0)[0]
 

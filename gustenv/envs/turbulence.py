@@ -1,10 +1,11 @@
 """Turbulence sources of the environment: which wind field an episode flies through.
 
 A :class:`TurbulenceSource` turns the env's ``turbulence`` argument into a wind field per
-episode. Stochastic sources (von Kármán, Kaimal) draw a realisation seed from the env's
+episode. Stochastic sources (von Kármán, Kaimal, Mann) draw a realisation seed from the env's
 ``np_random`` at every reset; realisations are cached in memory by
 ``(source, case, seed, options)`` so a seed seen before costs nothing (a Kaimal box takes
-~0.4 s to synthesise); Kaimal boxes are also kept on disk (``<cache_dir>/wind/<sha256>.h5``,
+~0.4 s to synthesise, a Mann box ~2 s); Kaimal and Mann boxes are also kept on disk
+(``<cache_dir>/wind/<sha256>.h5``,
 keyed by the seed, the options and the wind package's source) and always flown from that file,
 so every process flies bit-identical data and async workers synthesise each seed once. With ``pool_size = n`` the seed is drawn from ``range(n)`` so that after
 the first ``n`` resets every reset is a cache hit; ``pool_size=None`` draws a fresh 31-bit seed
@@ -19,12 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
-from gustenv.wind import CASES, UniformWind, WindField, kaimal, open_field, von_karman
+from gustenv.wind import CASES, UniformWind, WindField, kaimal, mann, open_field, von_karman
 from gustenv.wind.field import GridField
 
 __all__ = ["TurbulenceSource", "SOURCES", "LES_HELP"]
 
-SOURCES = ("none", "vonkarman", "kaimal", "les")
+SOURCES = ("none", "vonkarman", "kaimal", "mann", "les")
 
 LES_HELP = ("turbulence='les' needs a 3D LES wind-field file: pass les_field='path/to/field.h5'. "
             "Make one with the les package, e.g. `les run les/configs/regular_laptop.toml` "
@@ -78,12 +79,13 @@ class TurbulenceSource:
     Parameters
     ----------
     turbulence : str, path or WindField
-        ``"none"``, ``"vonkarman"``, ``"kaimal"``, ``"les"``, a path to a gustenv.wind HDF5
-        file, or any :class:`~gustenv.wind.WindField`.
+        ``"none"``, ``"vonkarman"``, ``"kaimal"``, ``"mann"``, ``"les"``, a path to a wind
+        file :func:`~gustenv.wind.open_field` reads, or any :class:`~gustenv.wind.WindField`.
     case : str
         ``"mild"``, ``"regular"`` or ``"severe"``.
     options : dict
         Extra keyword arguments of :func:`~gustenv.wind.von_karman` / :func:`~gustenv.wind.kaimal`
+        / :func:`~gustenv.wind.mann`
         (e.g. ``duration``, ``y``, ``z``); for files, ``mode`` and ``method`` of
         :func:`~gustenv.wind.open_field`.
     les_field : path, optional
@@ -91,7 +93,7 @@ class TurbulenceSource:
     pool_size : int or None
         Number of distinct stochastic realisations (see the module docstring).
     disk : None, False or path
-        Cache folder for Kaimal boxes (None: ``$GUSTENV_CACHE_DIR`` or ~/.cache/gustenv;
+        Cache folder for Kaimal and Mann boxes (None: ``$GUSTENV_CACHE_DIR`` or ~/.cache/gustenv;
         False: memory only).
     """
 
@@ -130,7 +132,7 @@ class TurbulenceSource:
             self.kind = "none"
             mean = self.options.get("mean_wind", CASES[case].U10)
             self.fixed = UniformWind((float(mean), 0.0, 0.0))
-        elif turbulence in ("vonkarman", "kaimal"):
+        elif turbulence in ("vonkarman", "kaimal", "mann"):
             self.kind = turbulence
         else:
             raise ValueError(f"turbulence must be one of {SOURCES}, a field-file path or a "
@@ -141,7 +143,7 @@ class TurbulenceSource:
 
     @property
     def stochastic(self) -> bool:
-        return self.kind in ("vonkarman", "kaimal")
+        return self.kind in ("vonkarman", "kaimal", "mann")
 
     def draw(self, rng: np.random.Generator) -> tuple[WindField, int]:
         """A field for a new episode and its realisation seed (-1 when deterministic)."""
@@ -158,20 +160,21 @@ class TurbulenceSource:
         key = (self.kind, self.case, int(seed), _freeze(self.options))
         if self.kind == "vonkarman":
             return _cached(key, lambda: von_karman(self.case, seed=int(seed), **self.options))
-        return _cached(key, lambda: self._kaimal_from_disk(key, int(seed)))
+        return _cached(key, lambda: self._box_from_disk(key, int(seed)))
 
-    def _kaimal_from_disk(self, key, seed: int) -> WindField:
+    def _box_from_disk(self, key, seed: int) -> WindField:
         from gustenv.envs.cache import cache_dir
 
+        make = kaimal if self.kind == "kaimal" else mann
         folder = cache_dir(self.disk)
         if folder is None:
-            return kaimal(self.case, seed=seed, **self.options)
+            return make(self.case, seed=seed, **self.options)
         h = hashlib.sha256(repr(key).encode())
         h.update(_wind_digest())
-        path = folder / "wind" / f"kaimal_{h.hexdigest()}.h5"
+        path = folder / "wind" / f"{self.kind}_{h.hexdigest()}.h5"
         if not path.exists():
             path.parent.mkdir(parents=True, exist_ok=True)
-            kaimal(self.case, seed=seed, **self.options).save(path)
+            make(self.case, seed=seed, **self.options).save(path)
         return open_field(path, mode="memmap")
 
     @staticmethod
