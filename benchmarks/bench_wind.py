@@ -9,13 +9,12 @@ a 4D field (SHARPy's reader ~2,000).
 takes 2.5 min): Mann boxes 4096 x 32 x 32 <= 2 s and 8192 x 64 x 64 <= 30 s on one core within
 4 GB, stencil included, >= 10x Mann.rs single-threaded (``parallel=False``) on the same boxes
 (L = 5.6 m, Gamma = 3.9, 1 m spacing, aperiodic y and z: Mann.rs' default). Ours: median of
-3 runs after a warm-up, each box's peak memory from a fresh process; Mann.rs: one run (stencil
-+ one box).
+3 runs, the process's peak memory; Mann.rs: one run (stencil + one box). On a loaded machine
+compare the CPU seconds.
 """
 
 from __future__ import annotations
 
-import subprocess
 import sys
 import tempfile
 import time
@@ -78,16 +77,6 @@ def _mann_box(shape, seed=1):
                           (True, False, False), np.random.default_rng(seed))
 
 
-def _peak_memory_gb(shape) -> float:
-    """Peak resident memory of a fresh process that synthesises one box [GB]."""
-    code = ("import sys; sys.path.insert(0, %r); import bench_wind, resource; "
-            "bench_wind._mann_box(%r); "
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
-            % (str(Path(__file__).parent), tuple(shape)))
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    return int(out.stdout.split()[-1]) / 1e6
-
-
 def _mannrs_box(shape):
     import mannrs
 
@@ -102,23 +91,32 @@ def _mannrs_box(shape):
 
 
 def main_mann():
+    import resource
+
     rows = []
     _mann_box((512, 16, 16))                    # numba compile / cache load
-    for shape in MANN_BOXES:
-        wall, cpu = median_time(lambda: _mann_box(shape), repeat=3)
-        mem = _peak_memory_gb(shape)
+    for shape, warmup in zip(MANN_BOXES, (1, 0)):
+        wall, cpu = median_time(lambda: _mann_box(shape), repeat=3, warmup=warmup)
+        # process peak so far (the largest box yet), Python + numba + scipy included
+        mem = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
         label = " x ".join(map(str, shape))
         rows.append([f"Mann {label}, gustenv (stencil + box)", f"{wall:.2f} s",
-                     f"{cpu:.2f} CPU-s, peak {mem:.2f} GB"])
+                     f"{cpu:.2f} CPU-s, process peak {mem:.2f} GB"])
+        print(" | ".join(rows[-1]), flush=True)
+    for shape, ours in zip(MANN_BOXES, rows[:]):
+        label = " x ".join(map(str, shape))
+        cpu = float(ours[2].split()[0])
         try:
             (w_all, c_all), (w_st, c_st) = _mannrs_box(shape)
         except ImportError:
             rows.append([f"Mann {label}, Mann.rs parallel=False", "not installed", ""])
             continue
-        rows.append([f"Mann {label}, Mann.rs parallel=False (stencil + box)", f"{w_all:.1f} s",
-                     f"{c_all:.1f} CPU-s (stencil {c_st:.1f}); ratio {c_all / cpu:.1f}x CPU"])
+        rows.append([f"Mann {label}, Mann.rs parallel=False (stencil + box), one run",
+                     f"{w_all:.1f} s", f"{c_all:.1f} CPU-s (stencil {c_st:.1f}); "
+                     f"{c_all / cpu:.1f}x our CPU time"])
+        print(" | ".join(rows[-1]), flush=True)
     load = ", ".join(f"{v:.1f}" for v in __import__("os").getloadavg())
-    print(f"Machine: {machine()} (one thread); load average {load}\n")
+    print(f"Machine: {machine()} (one thread); load average at the end {load}\n")
     print(table(rows, ["case", "median wall", "other"]))
 
 

@@ -10,8 +10,9 @@ wavevector ``k = (k1, k2, k3)`` [rad/m] along frame G's x (mean wind), y, z; the
 "initial" wavevector is ``k0 = (k1, k2, k3 + beta k1)``; the isotropic von Kármán energy
 spectrum ``E(k) = L^(5/3) (kL)^4 / (1 + (kL)^2)^(17/6)``.
 
-The eddy lifetime needs the Gauss hypergeometric function; it is tabulated once (log-log,
-uniform in ``log(kL)``) by :mod:`gustenv.wind.mann_model` and interpolated here.
+The eddy lifetime needs the Gauss hypergeometric function; it is tabulated once (uniform in
+``log(kL)``, 200 points per decade) by :mod:`gustenv.wind.mann_model` and interpolated here.
+The tensor is evaluated non-dimensionally (``k L``, L = 1) and scaled by the callers.
 """
 
 from __future__ import annotations

@@ -2,15 +2,17 @@
 
 The box is the inverse FFT of ``A(k) n(k) sqrt(dk1 dk2 dk3)``, ``A A^T = Phi(k)`` the sheared
 spectral tensor (:mod:`gustenv.wind.mann_model`) and ``n`` complex white noise, so u, v and w
-are 3D-coherent, divergence-free and u-w correlated as the model says.
+are 3D-coherent, u-w correlated as the model says and divergence-free (but for the few
+low-wavenumber cells averaged below).
 
 Small boxes. A periodic box carries the tensor only at the grid wavenumbers; where the cell
-``dk2 x dk3`` is not small against the tensor's variation (``|k| < 3 max(dk2, dk3)``) the
-plain sum misses most of the low-wavenumber energy of F_u. As in Mann (1998, section 4) the
-tensor there is replaced by its integral over the wavenumber cell (4 x 4 Gauss points in
-k2, k3, factored by Cholesky). With the box weight used here (not Mann's sinc^2, the
-non-periodic variant) the expected one-point spectra of the box equal the unbounded
-model's exactly, up to the grid's Nyquist wavenumbers (docs/verification.md item 23).
+``dk2 x dk3`` is not small against the tensor's variation the plain sum misses most of the
+low-wavenumber energy of F_u (and inflates F_w). As in Mann (1998, section 4) the tensor
+there (``|k| < 6 max(dk2, dk3)``) is replaced by its average over the wavenumber cell (4 x 4
+Gauss points in k2, k3; the cells on the k1 axis, where the tensor varies on the scale k1,
+tiled finer), factored by Cholesky. With the box weight used here (not Mann's sinc^2, the
+non-periodic variant) the expected one-point spectra of the box are the unbounded model's
+up to quadrature error and the grid's Nyquist truncation (docs/verification.md item 23).
 
 Non-periodic axes (default y and z, as Mann.rs) are synthesised on a twice-longer periodic
 domain and cropped, so the box does not wrap across them. The box is frozen: it is convected

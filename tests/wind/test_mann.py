@@ -222,3 +222,33 @@ def test_bad_input(kwargs, match):
     base.update(kwargs)
     with pytest.raises(ValueError, match=match):
         mann("regular", **base)
+
+
+@pytest.mark.slow
+def test_box_statistics_match_mannrs_boxes():
+    """Same box as Mann.rs' default (1024 x 32 x 32 at 1 m, aperiodic y and z, L = 5.6 m,
+    Gamma = 3.9): sigma_v/sigma_u, sigma_w/sigma_u and rho_uw averaged over 4 seeds of
+    Mann.rs' boxes and of ours agree within 5 %, and ours with our box's expected values
+    (docs/verification.md item 24)."""
+    mannrs = pytest.importorskip("mannrs")
+
+    def ratios(u, v, w):
+        cov = np.cov(np.stack([u.ravel(), v.ravel(), w.ravel()]).astype(np.float64))
+        return (np.sqrt(cov[1, 1] / cov[0, 0]), np.sqrt(cov[2, 2] / cov[0, 0]),
+                cov[0, 2] / np.sqrt(cov[0, 0] * cov[2, 2]))
+
+    st = mannrs.Stencil(L=L_IEC, gamma=3.9, Lx=1024.0, Ly=32.0, Lz=32.0, Nx=1024, Ny=32,
+                        Nz=32).build(parallel=False)
+    theirs, ours = [], []
+    for seed in range(4):
+        wf = st.turbulence(1.0, seed, parallel=False)
+        theirs.append(ratios(wf.U, wf.V, wf.W))
+        stats = {}
+        f = mann("regular", alpha_eps=1.0, shape=(1024, 32, 32), spacing=(1.0, 1.0, 1.0),
+                 seed=seed, mean_profile=False, stats=stats)
+        ours.append(ratios(*f.snapshot(0)))
+    e = stats["cov"]
+    expected = (np.sqrt(e[1, 1] / e[0, 0]), np.sqrt(e[2, 2] / e[0, 0]),
+                e[0, 2] / np.sqrt(e[0, 0] * e[2, 2]))
+    np.testing.assert_allclose(np.mean(ours, axis=0), np.mean(theirs, axis=0), rtol=0.05)
+    np.testing.assert_allclose(np.mean(ours, axis=0), expected, rtol=0.05)
