@@ -228,8 +228,10 @@ def test_bad_input(kwargs, match):
 def test_box_statistics_match_mannrs_boxes():
     """Same box as Mann.rs' default (1024 x 32 x 32 at 1 m, aperiodic y and z, L = 5.6 m,
     Gamma = 3.9): sigma_v/sigma_u, sigma_w/sigma_u and rho_uw averaged over 4 seeds of
-    Mann.rs' boxes and of ours agree within 5 %, and ours with our box's expected values
-    (docs/verification.md item 24)."""
+    Mann.rs' boxes and of ours agree within 8 % (one box's sigma_v/sigma_u scatters by 0.06,
+    so two 4-seed means differ by ~0.045 at one sigma; measured: 0.706 vs 0.746, 0.499 vs
+    0.518, -0.541 vs -0.527), and ours with our box's expected values (0.710, 0.496, -0.534)
+    within 3 % (docs/verification.md item 24)."""
     mannrs = pytest.importorskip("mannrs")
 
     def ratios(u, v, w):
@@ -250,5 +252,5 @@ def test_box_statistics_match_mannrs_boxes():
     e = stats["cov"]
     expected = (np.sqrt(e[1, 1] / e[0, 0]), np.sqrt(e[2, 2] / e[0, 0]),
                 e[0, 2] / np.sqrt(e[0, 0] * e[2, 2]))
-    np.testing.assert_allclose(np.mean(ours, axis=0), np.mean(theirs, axis=0), rtol=0.05)
-    np.testing.assert_allclose(np.mean(ours, axis=0), expected, rtol=0.05)
+    np.testing.assert_allclose(np.mean(ours, axis=0), np.mean(theirs, axis=0), rtol=0.08)
+    np.testing.assert_allclose(np.mean(ours, axis=0), expected, rtol=0.03)
