@@ -70,11 +70,10 @@ MANN_BOXES = ((4096, 32, 32), (8192, 64, 64))
 
 
 def _mann_box(shape, seed=1):
-    from gustenv.wind.mann import synthesise_box
-    from gustenv.wind.mann_model import MannParameters
+    """The public call: a GridField with the mean wind, sigma_u scaled to the case."""
+    from gustenv.wind import mann
 
-    return synthesise_box(MannParameters(5.6, 3.9, 1.0), shape, (1.0, 1.0, 1.0),
-                          (True, False, False), np.random.default_rng(seed))
+    return mann("regular", L=5.6, gamma=3.9, shape=shape, spacing=(1.0, 1.0, 1.0), seed=seed)
 
 
 def _mannrs_box(shape):

@@ -23,7 +23,7 @@ from numba import njit
 _INV_SQRT_FOUR_PI = 1.0 / np.sqrt(4.0 * np.pi)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def lifetime(log_kl, log_kl0, dlog, tau):
     """Non-dimensional eddy lifetime ``tau(kL) = (kL)^(-2/3) / sqrt(2F1(1/3, 17/6; 4/3;
     -(kL)^-2))`` at ``log(kL)``, interpolated linearly in log(kL) from the table ``tau``;
@@ -39,7 +39,7 @@ def lifetime(log_kl, log_kl0, dlog, tau):
     return tau[i] * (1.0 - f) + tau[i + 1] * f
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def sheared_sqrt(k1, k2, k3, gamma, log_kl0, dlog, tau, out):
     """``A`` with ``A A^T = Phi_ij(k)`` of the uniform-shear tensor for L = 1 and
     alpha eps^(2/3) = 1, at the non-dimensional wavevector ``k L``.
@@ -214,26 +214,33 @@ def fill_slab(spec, iz, kz, ky, dk1, L, gamma, log_kl0, dlog, tau, noise, radius
             # sqrt(2) restores it; other columns stand for k and -k (twice the power)
             amp = lscale * (np.sqrt(vol) if j == 0 else np.sqrt(0.5 * vol))
             pair = lscale * lscale * (vol if j == 0 else 2.0 * vol)
-            _emit(spec, cov, c, 1.0, noise[iy, j], iz, iy, j, amp, pair)
-            if iy_mirror != iy:
-                _emit(spec, cov, c, -1.0, noise[iy_mirror, j], iz, iy_mirror, j, amp, pair)
+            _emit(spec, c, 1.0, noise, iz, iy, j, amp)
+            mirrored = iy_mirror != iy
+            if mirrored:
+                _emit(spec, c, -1.0, noise, iz, iy_mirror, j, amp)
+            # covariance of the row (and its mirror: R C C^T R flips the u-v, v-w terms, which
+            # cancel in the pair)
+            for p in range(3):
+                for q in range(p + 1):
+                    v = pair * (c[p, 0] * c[q, 0] + c[p, 1] * c[q, 1] + c[p, 2] * c[q, 2])
+                    if mirrored:
+                        v = 0.0 if (p == 1) != (q == 1) else 2.0 * v
+                    cov[j, p, q] += v
+                    if q != p:
+                        cov[j, q, p] += v
 
 
-@njit(cache=True)
-def _emit(spec, cov, c, sign_v, nr, iz, iy, j, amp, pair):
-    """Write ``amp * (R C) n`` into ``spec[:, iz, iy, j]`` (R flips v when ``sign_v = -1``)
-    and add ``pair * (R C)(R C)^T`` to ``cov[j]``."""
+@njit(cache=True, inline="always")
+def _emit(spec, c, sign_v, noise, iz, iy, j, amp):
+    """Write ``amp * (R C) n`` into ``spec[:, iz, iy, j]``, n from ``noise[iy, j]`` (R flips v
+    when ``sign_v = -1``)."""
+    n0, n1, n2 = noise[iy, j, 0], noise[iy, j, 1], noise[iy, j, 2]
+    n3, n4, n5 = noise[iy, j, 3], noise[iy, j, 4], noise[iy, j, 5]
     for p in range(3):
-        sp = sign_v if p == 1 else 1.0
-        re = sp * (c[p, 0] * nr[0] + c[p, 1] * nr[2] + c[p, 2] * nr[4])
-        im = sp * (c[p, 0] * nr[1] + c[p, 1] * nr[3] + c[p, 2] * nr[5])
-        spec[p, iz, iy, j] = complex(amp * re, amp * im)
-        for q in range(p + 1):
-            sq = sign_v if q == 1 else 1.0
-            v = sp * sq * pair * (c[p, 0] * c[q, 0] + c[p, 1] * c[q, 1] + c[p, 2] * c[q, 2])
-            cov[j, p, q] += v
-            if q != p:
-                cov[j, q, p] += v
+        sp = amp * sign_v if p == 1 else amp
+        re = c[p, 0] * n0 + c[p, 1] * n2 + c[p, 2] * n4
+        im = c[p, 0] * n1 + c[p, 1] * n3 + c[p, 2] * n5
+        spec[p, iz, iy, j] = complex(sp * re, sp * im)
 
 
 @njit(cache=True)
