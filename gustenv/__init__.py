@@ -8,8 +8,9 @@ aero       unsteady vortex lattice
 errors     the project's exceptions
 """
 
-from gustenv import errors
-from gustenv import envs  # noqa: F401  registers gustenv/HALE-v0
+__version__ = "0.1.0"      # before the imports: cache keys read it (gustenv.diskcache)
 
-__version__ = "0.1.0"
+from gustenv import errors  # noqa: E402
+from gustenv import envs  # noqa: E402,F401  registers gustenv/HALE-v0
+
 __all__ = ["errors", "__version__"]

@@ -1,15 +1,16 @@
-"""The ``gustenv`` command.
+"""The gustenv command: fly the HALE through turbulence, trim it, make and inspect wind fields.
 
-``gustenv wind generate --source kaimal --case regular --seed 1 -o f.h5``
-    synthesise a turbulence box and write it in the gustenv.wind format;
-``gustenv wind info f.h5``
-    print a field's grid, extent and velocity statistics;
-``gustenv trim --aircraft sharpy``
-    trim the HALE for level flight;
-``gustenv fly --aircraft flexible --wind vonkarman --case regular --duration 120 -o run.h5``
-    trim, then fly open loop through turbulence, recording time histories;
-``gustenv rollout --turbulence les --case regular --controller none --episodes 3 -o runs/``
-    episodes of the Gymnasium env (open loop or a baseline controller), recorded.
+examples:
+  gustenv fly --aircraft flexible --wind vonkarman --case regular --seed 1 --duration 5 --plot flight.png
+  gustenv trim --aircraft sharpy
+  gustenv wind generate --source kaimal --case regular --seed 1 -o regular.h5
+  gustenv wind info regular.h5
+  gustenv rollout --turbulence vonkarman --case regular --episodes 3 -o runs
+  gustenv cache info
+
+The first run compiles the numerical kernels once (about a minute); later runs start in
+seconds. Trims and Kaimal boxes are cached on disk ($GUSTENV_CACHE_DIR, default
+~/.cache/gustenv; see `gustenv cache info`). Each subcommand has its own --help.
 """
 
 from __future__ import annotations
@@ -17,22 +18,63 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
+import textwrap
 import time
+from pathlib import Path
 
 import numpy as np
 
+from gustenv.cliargs import (
+    HelpFormatter, UsageError, choice, finite, positive, seed, source_or_file,
+)
 from gustenv.errors import GustenvError
 
-__all__ = ["main"]
+__all__ = ["main", "build_parser", "WIND_SOURCES", "field_summary"]
 
 log = logging.getLogger("gustenv")
 
+AIRCRAFT = ("flexible", "stiff", "sharpy")
+CASES = ("mild", "regular", "severe")      # gustenv.wind.CASES (not imported: --help stays fast)
 
+
+def _none(case, seed, duration):
+    from gustenv.wind import UniformWind
+
+    return UniformWind()                   # still air
+
+
+def _vonkarman(case, seed, duration):
+    from gustenv.wind import von_karman
+
+    return von_karman(case, seed=seed, duration=max(250.0, duration))
+
+
+def _kaimal(case, seed, duration):
+    from gustenv.wind import kaimal
+
+    return kaimal(case, seed=seed, duration=max(250.0, duration))
+
+
+#: Named wind sources of ``gustenv fly --wind``: name -> factory(case, seed, duration [s]).
+#: Register a new source with one line here.
+WIND_SOURCES = {"none": _none, "vonkarman": _vonkarman, "kaimal": _kaimal}
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose help shows defaults and wraps the description (every subparser
+    inherits it); the epilog is printed as written."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        if kwargs.get("description"):
+            kwargs["description"] = textwrap.fill(kwargs["description"], 79)
+        super().__init__(*args, **kwargs)
+
+
+# ---------------------------------------------------------------------------- wind
 def _generate(args) -> int:
-    from gustenv.wind import CASES, kaimal, von_karman
+    from gustenv.wind import kaimal, von_karman
 
-    if args.case not in CASES:
-        raise SystemExit(f"unknown case {args.case!r}; valid: {sorted(CASES)}")
     t0 = time.perf_counter()
     log.info("synthesising %s turbulence, case %s, seed %s ...", args.source, args.case,
              args.seed)
@@ -101,27 +143,54 @@ def _info(args) -> int:
     return 0
 
 
-def _wind_for(source: str, case: str, seed, duration: float):
-    """A wind object by name: none | vonkarman | kaimal | a gustenv.wind file path."""
-    from gustenv.wind import UniformWind, kaimal, open_field, von_karman
+def add_wind_commands(sub) -> None:
+    """``gustenv wind generate|info``."""
+    wind = sub.add_parser("wind", help="make and inspect turbulence fields")
+    wsub = wind.add_subparsers(dest="wind_command", required=True, metavar="{generate,info}")
+    gen = wsub.add_parser("generate", help="synthesise a turbulence box and write it "
+                          "(gustenv.wind HDF5 format)")
+    gen.add_argument("--source", type=choice(("vonkarman", "kaimal"), "source"), required=True,
+                     help="vonkarman | kaimal")
+    gen.add_argument("--case", type=choice(CASES, "case"), default="regular",
+                     help="turbulence case: mild | regular | severe (seed paper, table 1)")
+    gen.add_argument("--seed", type=seed, default=None,
+                     help="random seed, an integer >= 0 (default: a fresh random one)")
+    gen.add_argument("--duration", type=positive("s"), default=250.0, help="record length [s]")
+    gen.add_argument("--dt", type=positive("s"), default=None,
+                     help="sample interval [s] (default 0.25 for kaimal, 0.05 for vonkarman)")
+    gen.add_argument("--coherence", default="u", help="kaimal: coherent components (u or uvw)")
+    gen.add_argument("--spectrum-height", default="reference",
+                     type=choice(("reference", "local"), "spectrum height"),
+                     help="kaimal: spectra at the reference height or at each height "
+                          "(reference | local)")
+    gen.add_argument("--height", type=positive("m"), default=10.0,
+                     help="vonkarman: altitude of the length scales [m]")
+    gen.add_argument("--xdmf", action="store_true", help="also write a ParaView .xdmf sidecar")
+    gen.add_argument("-o", "--output", required=True, help="output file (.h5)")
+    gen.set_defaults(func=_generate, check=lambda a: _writable(a.output, "--output"))
+    info = wsub.add_parser("info", help="grid, extent and statistics of a field file")
+    info.add_argument("file", help="a gustenv.wind HDF5 file")
+    info.set_defaults(func=_info)
 
-    if source == "none":
-        return UniformWind()
-    if source == "vonkarman":
-        return von_karman(case, seed=seed, duration=max(250.0, duration))
-    if source == "kaimal":
-        return kaimal(case, seed=seed, duration=max(250.0, duration))
-    return open_field(source)
+
+# ---------------------------------------------------------------------------- trim and fly
+def _announce_compiling() -> None:
+    from gustenv.compilation import FIRST_RUN_COMPILE_S
+
+    print(f"compiling numerical kernels, first run only, ~{FIRST_RUN_COMPILE_S} s "
+          f"(more on a busy or slower machine) ...", file=sys.stderr, flush=True)
 
 
 def _trim(args) -> int:
+    from gustenv.compilation import CompileWatch
     from gustenv.sim import trim
 
     t0 = time.perf_counter()
-    res = trim(args.aircraft, airspeed=args.airspeed, rho=args.rho, gravity=args.gravity)
+    with CompileWatch(_announce_compiling):
+        res = trim(args.aircraft, airspeed=args.airspeed, rho=args.rho, gravity=args.gravity)
     loads = res.root_loads()[0]
-    print(f"trim of the HALE ({args.aircraft}) at {args.airspeed:g} m/s, rho {args.rho:g}, "
-          f"g {args.gravity:g} ({time.perf_counter() - t0:.1f} s)")
+    print(f"trim of the HALE ({args.aircraft}) at {args.airspeed:g} m/s, rho {args.rho:g} "
+          f"kg/m^3, g {args.gravity:g} m/s^2 ({time.perf_counter() - t0:.1f} s)")
     print(f"  angle of attack  {res.alpha_deg:9.4f} deg")
     print(f"  elevator         {res.elevator_deg:9.4f} deg (trailing edge down positive)")
     print(f"  thrust           {res.thrust:9.4f} N")
@@ -131,34 +200,79 @@ def _trim(args) -> int:
     return 0
 
 
+def _writable(path, option: str) -> None:
+    """A usage error unless ``path`` can be created (its folder exists)."""
+    if path is None:
+        return
+    folder = Path(path).resolve().parent
+    if not folder.is_dir():
+        raise UsageError(f"{option} {path}: folder {folder} does not exist")
+
+
+def _check_fly(args) -> None:
+    """Every fly setting that can be judged without work (before wind and trim)."""
+    n = int(round(args.duration / args.dt))
+    if n < 1:
+        raise UsageError(f"--duration {args.duration:g} s is shorter than one time step "
+                         f"(--dt {args.dt:g} s)")
+    _writable(args.output, "--output")
+    if args.plot is not None:
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        ext = Path(args.plot).suffix.lstrip(".").lower()
+        kinds = FigureCanvasBase.get_supported_filetypes()
+        if ext not in kinds:
+            raise UsageError(f"--plot {args.plot}: unknown figure type {ext!r}; valid: "
+                             f"{', '.join(sorted(kinds))}")
+        _writable(args.plot, "--plot")
+    if args.wind not in WIND_SOURCES:            # a file: cheap format and time-range check
+        from gustenv.wind import open_field
+
+        field = open_field(args.wind, mode="memmap")
+        if field.t.size > 1 and args.duration > field.t[-1]:
+            raise UsageError(f"--duration {args.duration:g} s exceeds the time record of "
+                             f"{args.wind} ([{field.t[0]:g}, {field.t[-1]:g}] s)")
+
+
 def _fly(args) -> int:
+    from gustenv.analysis import plot_run, summary
+    from gustenv.compilation import CompileWatch
     from gustenv.sim import Recorder, Simulation
 
-    wind = _wind_for(args.wind, args.case, args.seed, args.duration)
-    log.info("trimming the HALE (%s) ...", args.aircraft)
-    sim = Simulation(args.aircraft, wind=wind, dt=args.dt, airspeed=args.airspeed,
-                     position=(args.x, args.y, args.altitude))
-    rec = Recorder(aircraft=args.aircraft, wind=args.wind, case=args.case,
-                   seed=-1 if args.seed is None else args.seed, dt=args.dt,
-                   airspeed=args.airspeed, duration=args.duration)
-    stamps = []                      # wall clock at the start of steps 1 and 2
+    if args.seed is None:
+        args.seed = int(np.random.SeedSequence().entropy % 2**31)
+        log.info("seed %d (pass --seed %d to fly the same turbulence again)", args.seed,
+                 args.seed)
+    if args.wind in WIND_SOURCES:
+        wind = WIND_SOURCES[args.wind](args.case, args.seed, args.duration)
+    else:
+        from gustenv.wind import open_field
 
-    def hold(_sim):                  # controls callback: hold the trim, note the time
-        if len(stamps) < 2:
-            stamps.append(time.perf_counter())
-        return None
-
-    t0 = time.perf_counter()
-    sim.run(args.duration, controls=hold, recorder=rec, progress=not args.quiet)
-    wall = time.perf_counter() - t0
+        wind = open_field(args.wind)
+    watch = CompileWatch(_announce_compiling)
+    with watch:
+        log.info("trimming the HALE (%s) at %g m/s ...", args.aircraft, args.airspeed)
+        t0 = time.perf_counter()
+        sim = Simulation(args.aircraft, wind=wind, dt=args.dt, airspeed=args.airspeed,
+                         rho=args.rho, gravity=args.gravity,
+                         position=(args.x, args.y, args.altitude))
+        log.info("trimmed in %.1f s: alpha %.3f deg, elevator %.3f deg, thrust %.2f N",
+                 time.perf_counter() - t0, sim.trim_result.alpha_deg,
+                 sim.trim_result.elevator_deg, sim.trim_result.thrust)
+        rec = Recorder(aircraft=args.aircraft, wind=args.wind, case=args.case, seed=args.seed,
+                       dt=args.dt, airspeed=args.airspeed, duration=args.duration)
+        t0 = time.perf_counter()
+        sim.run(args.duration, recorder=rec, progress=not args.quiet)
+        wall = time.perf_counter() - t0
     a = rec.arrays()
-    first = stamps[1] - stamps[0] if len(stamps) == 2 else wall
-    rest = max(wall - first, 1e-9)
-    print(f"flew {sim.t:.2f} s in {wall:.1f} s (first step {first:.1f} s, incl. any one-time "
-          f"numba compilation; then {(sim.t - sim.dt) / rest:.2f} simulated s per wall s; "
-          f"{np.mean(sim.fsi_history):.1f} FSI iterations per step)")
-    from gustenv.analysis import plot_run, summary
-
+    first = sim.step_walls[0]
+    rest = wall - first
+    rate = (f"then {(sim.t - sim.dt) / rest:.2f} simulated s per wall s"
+            if len(sim.step_walls) > 1 and rest > 0 else "a single step")
+    compiled = (f"; numba compiled kernels for {watch.seconds:.0f} s in all, cached for later "
+                f"runs" if watch.compilations else "")
+    print(f"flew {sim.t:.2f} s in {wall:.1f} s: first step {first:.1f} s, {rate}; "
+          f"{np.mean(sim.fsi_history):.1f} FSI iterations per step{compiled}")
     print("  right-wing root loads [N m]      mean       std       min       max")
     for name, st in summary(a["root_loads"]).items():
         print(f"  {name:>28} {st['mean']:9.1f} {st['std']:9.2f} {st['min']:9.1f} {st['max']:9.1f}")
@@ -171,64 +285,90 @@ def _fly(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="gustenv", description=__doc__.splitlines()[0])
-    parser.add_argument("-q", "--quiet", action="store_true", help="only warnings and errors")
-    sub = parser.add_subparsers(dest="command", required=True)
-    wind = sub.add_parser("wind", help="turbulence fields").add_subparsers(dest="wind_command",
-                                                                           required=True)
-    gen = wind.add_parser("generate", help="synthesise a turbulence box")
-    gen.add_argument("--source", choices=("vonkarman", "kaimal"), required=True)
-    gen.add_argument("--case", default="regular", help="mild | regular | severe")
-    gen.add_argument("--seed", type=int, default=None)
-    gen.add_argument("--duration", type=float, default=250.0, help="record length [s]")
-    gen.add_argument("--dt", type=float, default=None,
-                     help="sample interval [s] (default 0.25 Kaimal, 0.05 von Karman)")
-    gen.add_argument("--coherence", default="u", help="Kaimal: coherent components (u, uvw)")
-    gen.add_argument("--spectrum-height", default="reference", choices=("reference", "local"))
-    gen.add_argument("--height", type=float, default=10.0, help="von Karman altitude [m]")
-    gen.add_argument("--xdmf", action="store_true", help="also write a ParaView .xdmf sidecar")
-    gen.add_argument("-o", "--output", required=True)
-    gen.set_defaults(func=_generate)
-    info = wind.add_parser("info", help="grid, extent and statistics of a field file")
-    info.add_argument("file")
-    info.set_defaults(func=_info)
+def _flight_condition(p) -> None:
+    p.add_argument("--aircraft", type=choice(AIRCRAFT, "aircraft"), default="flexible",
+                   help="HALE preset: flexible | stiff | sharpy")
+    p.add_argument("--airspeed", type=positive("m/s"), default=10.0, help="trim airspeed [m/s]")
+    p.add_argument("--rho", type=positive("kg/m^3"), default=1.225, help="air density [kg/m^3]")
+    p.add_argument("--gravity", type=positive("m/s^2"), default=9.81,
+                   help="gravitational acceleration [m/s^2]")
 
-    tr = sub.add_parser("trim", help="trim the HALE for level flight and print the result")
-    tr.add_argument("--aircraft", default="flexible", choices=("flexible", "stiff", "sharpy"))
-    tr.add_argument("--airspeed", type=float, default=10.0)
-    tr.add_argument("--rho", type=float, default=1.225)
-    tr.add_argument("--gravity", type=float, default=9.81)
+
+def add_trim_command(sub) -> None:
+    """``gustenv trim``."""
+    text = "trim the HALE for level flight and print the result"
+    tr = sub.add_parser("trim", help=text, description=text[0].upper() + text[1:] + (
+        ": angle of attack, elevator and thrust of the deformed free aircraft, its wing-tip "
+        "rise and root loads."))
+    _flight_condition(tr)
     tr.set_defaults(func=_trim)
 
-    fly = sub.add_parser("fly", help="trim, then fly open loop through a wind field")
-    fly.add_argument("--aircraft", default="flexible", choices=("flexible", "stiff", "sharpy"))
-    fly.add_argument("--wind", default="vonkarman",
-                     help="none | vonkarman | kaimal | path to a gustenv.wind file")
-    fly.add_argument("--case", default="regular", help="mild | regular | severe")
-    fly.add_argument("--seed", type=int, default=None)
-    fly.add_argument("--duration", type=float, default=120.0, help="[s]")
-    fly.add_argument("--dt", type=float, default=0.025, help="[s]")
-    fly.add_argument("--airspeed", type=float, default=10.0, help="[m/s]")
-    fly.add_argument("--altitude", type=float, default=10.0, help="[m]")
-    fly.add_argument("--x", type=float, default=0.0, help="initial x in G [m]")
-    fly.add_argument("--y", type=float, default=0.0, help="initial lateral offset Y in G [m]")
-    fly.add_argument("-o", "--output", help="HDF5 file for the time histories")
-    fly.add_argument("--plot", help="figure of the flight (PNG or PDF by extension)")
-    fly.set_defaults(func=_fly)
 
+def add_fly_command(sub) -> None:
+    """``gustenv fly``."""
+    text = "trim, then fly open loop through a wind field"
+    fly = sub.add_parser("fly", help=text, description=text[0].upper() + text[1:] + (
+        ": the HALE is trimmed for level flight in still air at --airspeed, then flies into "
+        "the mean wind with the elevator fixed at trim, recording root loads and flight "
+        "state; prints their statistics."))
+    _flight_condition(fly)
+    fly.add_argument("--wind", type=source_or_file(tuple(WIND_SOURCES), "wind source"),
+                     default="vonkarman",
+                     help=f"{' | '.join(WIND_SOURCES)} | path to a gustenv.wind file "
+                          f"(none: still air)")
+    fly.add_argument("--case", type=choice(CASES, "case"), default="regular",
+                     help="turbulence case: mild | regular | severe (seed paper, table 1)")
+    fly.add_argument("--seed", type=seed, default=None,
+                     help="turbulence seed, an integer >= 0 (default: a fresh random one, "
+                          "printed)")
+    fly.add_argument("--duration", type=positive("s"), default=120.0,
+                     help="flight time [s] (seed paper: 120)")
+    fly.add_argument("--dt", type=positive("s"), default=0.025, help="time step [s]")
+    fly.add_argument("--altitude", type=positive("m"), default=10.0,
+                     help="initial height of the wing root above the ground [m]")
+    fly.add_argument("--x", type=finite("m"), default=0.0, help="initial x in G [m]")
+    fly.add_argument("--y", type=finite("m"), default=0.0,
+                     help="initial lateral offset y in G [m]")
+    fly.add_argument("-o", "--output", help="HDF5 file for the time histories")
+    fly.add_argument("--plot", help="figure of the flight (PNG, PDF, SVG by extension)")
+    fly.set_defaults(func=_fly, check=_check_fly)
+
+
+# ---------------------------------------------------------------------------- the command
+def build_parser() -> argparse.ArgumentParser:
+    """The ``gustenv`` parser. A subcommand registers with ``add_<name>_command(sub)``,
+    setting ``func`` (runs it, returns the exit code) and optionally ``check`` (validates the
+    parsed arguments before any expensive work, raising :class:`~gustenv.cliargs.UsageError`).
+    """
+    from gustenv.diskcache import add_cache_command
     from gustenv.envs.rollout import add_rollout_command
 
+    doc = __doc__.split("\n", 1)
+    parser = _Parser(prog="gustenv", description=doc[0], epilog=doc[1].strip())
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="only warnings and errors (no progress bar)")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    add_fly_command(sub)
+    add_trim_command(sub)
+    add_wind_commands(sub)
     add_rollout_command(sub)
+    add_cache_command(sub)
     return parser
 
 
 def main(argv=None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO,
                         format="%(message)s", stream=sys.stderr)
+    sub = args.command if not hasattr(args, "wind_command") else f"wind {args.wind_command}"
     try:
+        if getattr(args, "check", None) is not None:
+            args.check(args)
         return args.func(args)
+    except UsageError as exc:
+        print(f"gustenv {sub}: error: {exc}", file=sys.stderr)
+        return 2
     except (ValueError, FileNotFoundError, GustenvError) as exc:
         print(f"gustenv: error: {exc}", file=sys.stderr)
         return 2

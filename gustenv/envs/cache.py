@@ -2,44 +2,31 @@
 
 Building the coupled model and trimming it (seconds to tens of seconds for the default HALE)
 are pure functions of the aircraft data and the flight condition, so both are cached in memory
-per process and the trim also on disk, keyed by a SHA-256 hash of everything it depends on (the
-pickled aircraft data, airspeed, rho, gravity, dt, wake panels and the source text of the sim,
-aero, structure and aircraft packages). Asynchronous vector-env workers and fresh interpreters
-therefore trim once per machine, not once per process.
-
-The disk cache lives in ``$GUSTENV_CACHE_DIR/trim`` (default ``~/.cache/gustenv/trim``) and holds
-pickles written by this module; delete the folder to clear it. Only load caches you wrote.
+per process and the trim also on disk (:mod:`gustenv.diskcache`: ``<cache_dir>/trim/<key>.pkl``,
+the key hashing the gustenv version, the pickled aircraft data with its discretisation,
+airspeed, rho, gravity, dt, wake panels and the source text of the sim, aero, structure,
+aircraft and wind packages). Asynchronous vector-env workers and fresh interpreters therefore
+trim once per machine, not once per process. Only load caches you wrote (pickles).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import logging
-import os
 import pickle
-import tempfile
 from pathlib import Path
 
+from gustenv._atomic import atomic_path
 from gustenv.aircraft import Aircraft, hale
+from gustenv.diskcache import cache_dir, cache_key, entry_path
 from gustenv.sim import CoupledModel, TrimResult, build_model, trim
 
-__all__ = ["get_model", "get_trim", "cache_dir", "clear_memory_caches"]
+__all__ = ["get_model", "get_trim", "trim_key", "cache_dir", "clear_memory_caches"]
 
 log = logging.getLogger(__name__)
 
 _MODELS: dict = {}
 _TRIMS: dict = {}
-
-
-def cache_dir(override=None) -> Path | None:
-    """The on-disk cache folder (``None`` when disabled with ``override=False``)."""
-    if override is False:
-        return None
-    if override not in (None, True):
-        return Path(override)
-    env = os.environ.get("GUSTENV_CACHE_DIR")
-    return Path(env) if env else Path.home() / ".cache" / "gustenv"
 
 
 def clear_memory_caches() -> None:
@@ -66,31 +53,15 @@ def get_model(aircraft) -> CoupledModel:
                      f"{type(aircraft).__name__}")
 
 
-_DIGEST: list = []
-
-
-def _source_digest() -> bytes:
-    """SHA-256 of the solver sources a trim depends on (sim, aero, structure, aircraft), so a
-    changed solver never reuses a stale cached trim."""
-    if not _DIGEST:
-        root = Path(__file__).resolve().parent.parent
-        h = hashlib.sha256()
-        for pkg in ("sim", "aero", "structure", "aircraft"):
-            for f in sorted((root / pkg).glob("*.py")):
-                h.update(f.name.encode())
-                h.update(f.read_bytes())
-        _DIGEST.append(h.digest())
-    return _DIGEST[0]
+#: The subpackages whose sources a trim depends on.
+TRIM_SOURCES = ("sim", "aero", "structure", "aircraft", "wind")
 
 
 def trim_key(model: CoupledModel, airspeed, rho, gravity, dt, wake_panels) -> str:
     """SHA-256 of the trim's inputs (aircraft data, flight condition, solver source)."""
-    h = hashlib.sha256()
-    h.update(pickle.dumps(model.aircraft, protocol=4))
-    h.update(repr((float(airspeed), float(rho), float(gravity), float(dt),
-                   int(wake_panels))).encode())
-    h.update(_source_digest())
-    return h.hexdigest()
+    return cache_key("trim", TRIM_SOURCES, pickle.dumps(model.aircraft, protocol=4),
+                     repr((float(airspeed), float(rho), float(gravity), float(dt),
+                           int(wake_panels))))
 
 
 def get_trim(model: CoupledModel, *, airspeed: float, rho: float, gravity: float, dt: float,
@@ -109,14 +80,14 @@ def get_trim(model: CoupledModel, *, airspeed: float, rho: float, gravity: float
         return hit[1]
     key = trim_key(model, airspeed, rho, gravity, dt, wake_panels)
     folder = cache_dir(disk)
-    path = folder / "trim" / f"{key}.pkl" if folder is not None else None
+    path = entry_path("trim", key, folder) if folder is not None else None
     result = None
     if path is not None and path.exists():
         try:
             with open(path, "rb") as f:
                 stored = pickle.load(f)
             result = dataclasses.replace(stored, model=model)
-            log.info("trim read from %s", path)
+            log.info("trim read from the cache: %s (`gustenv cache clear` removes it)", path)
         except (OSError, pickle.UnpicklingError, EOFError, AttributeError, TypeError) as err:
             log.warning("ignoring unreadable trim cache %s (%s)", path, err)
     if result is None:
@@ -130,10 +101,7 @@ def get_trim(model: CoupledModel, *, airspeed: float, rho: float, gravity: float
 
 def _write_atomic(path: Path, data: bytes) -> None:
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
-        with os.fdopen(fd, "wb") as f:
+        with atomic_path(path) as tmp, open(tmp, "wb") as f:
             f.write(data)
-        os.replace(tmp, path)
     except OSError as err:       # a read-only home must not stop an episode
         log.warning("could not write trim cache %s (%s)", path, err)

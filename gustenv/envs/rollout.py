@@ -23,7 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from gustenv.envs.controllers import make_controller
+from gustenv.cliargs import at_least, choice, finite, positive, source_or_file
+from gustenv.envs.controllers import CONTROLLERS, make_controller
 
 __all__ = ["rollout", "add_rollout_command"]
 
@@ -122,8 +123,8 @@ def rollout(turbulence="vonkarman", case: str = "regular", controller="none", ep
                "oop_max": float(oop.max()), "wall_s": time.perf_counter() - t0,
                "arrays": arrays}
         if progress:
-            log.info("episode %d (seed %d): %.2f s flown, %s; OOP mean %.1f std %.1f N m",
-                     i, ep_seed, res["t_end"], term or trunc, res["oop_mean"], res["oop_std"])
+            log.info("episode %d of %d done (seed %d, %.2f s flown, wall %.1f s)", i + 1,
+                     int(episodes), ep_seed, res["t_end"], res["wall_s"])
         results.append(res)
     env.close()
     return results
@@ -147,6 +148,11 @@ def _cmd_rollout(args) -> int:
     return 0
 
 
+def _offset(text: str):
+    """``--offset-y``: 'random' or finite metres."""
+    return text if text == "random" else finite("m")(text)
+
+
 def add_rollout_command(subparsers):
     """Register the ``rollout`` subcommand on an argparse ``subparsers`` object.
 
@@ -154,19 +160,28 @@ def add_rollout_command(subparsers):
     """
     p = subparsers.add_parser("rollout", help="fly recorded open-loop / baseline episodes of "
                               "the HALE env")
+    sources = ("none", "vonkarman", "kaimal", "les")     # gustenv.envs.turbulence.SOURCES
     p.add_argument("--turbulence", default="vonkarman",
+                   type=source_or_file(sources, "turbulence source"),
                    help="none | vonkarman | kaimal | les | path to a gustenv.wind file")
-    p.add_argument("--case", default="regular", help="mild | regular | severe")
-    p.add_argument("--controller", default="none",
-                   help="none | pitch_damper | load_feedback")
-    p.add_argument("--episodes", type=int, default=3)
+    p.add_argument("--case", default="regular",
+                   type=choice(("mild", "regular", "severe"), "case"),
+                   help="mild | regular | severe")
+    p.add_argument("--controller", default="none", type=choice(tuple(CONTROLLERS), "controller"),
+                   help=" | ".join(CONTROLLERS))
+    p.add_argument("--episodes", type=at_least(1, kind=int), default=3, help="episodes (>= 1)")
     p.add_argument("-o", "--output", default="runs", help="output folder")
-    p.add_argument("--seed", type=int, default=0, help="episode i uses seed + i")
-    p.add_argument("--duration", type=float, default=120.0, help="[s]")
-    p.add_argument("--aircraft", default="flexible", choices=("flexible", "stiff", "sharpy"))
-    p.add_argument("--control-dt", type=float, default=None, help="agent step [s]")
+    p.add_argument("--seed", type=at_least(0, kind=int), default=0,
+                   help="episode i uses seed + i")
+    p.add_argument("--duration", type=positive("s"), default=120.0,
+                   help="episode length [s]")
+    p.add_argument("--aircraft", default="flexible",
+                   type=choice(("flexible", "stiff", "sharpy"), "aircraft"),
+                   help="flexible | stiff | sharpy")
+    p.add_argument("--control-dt", type=positive("s"), default=None,
+                   help="agent step [s] (default: the physics step)")
     p.add_argument("--les-field", default=None, help="LES field file (turbulence les)")
-    p.add_argument("--offset-y", default="0",
+    p.add_argument("--offset-y", default="0", type=_offset,
                    help="LES initial lateral offset Y [m] or 'random' (paper's 0/10/50/200/-200)")
     p.set_defaults(func=_cmd_rollout)
     return p

@@ -4,8 +4,9 @@ A :class:`TurbulenceSource` turns the env's ``turbulence`` argument into a wind 
 episode. Stochastic sources (von Kármán, Kaimal) draw a realisation seed from the env's
 ``np_random`` at every reset; realisations are cached in memory by
 ``(source, case, seed, options)`` so a seed seen before costs nothing (a Kaimal box takes
-~0.4 s to synthesise); Kaimal boxes are also kept on disk (``<cache_dir>/wind/<sha256>.h5``,
-keyed by the seed, the options and the wind package's source) and always flown from that file,
+~0.4 s to synthesise); Kaimal boxes are also kept on disk (:mod:`gustenv.diskcache`:
+``<cache_dir>/wind/kaimal_<key>.h5``, keyed by the gustenv version, the case, seed, options
+and the wind package's source) and always flown from that file,
 so every process flies bit-identical data and async workers synthesise each seed once. With ``pool_size = n`` the seed is drawn from ``range(n)`` so that after
 the first ``n`` resets every reset is a cache hit; ``pool_size=None`` draws a fresh 31-bit seed
 every reset.
@@ -13,12 +14,13 @@ every reset.
 
 from __future__ import annotations
 
-import hashlib
+import logging
 from collections import OrderedDict
 from pathlib import Path
 
 import numpy as np
 
+from gustenv.diskcache import cache_dir, cache_key, entry_path
 from gustenv.wind import CASES, UniformWind, WindField, kaimal, open_field, von_karman
 from gustenv.wind.field import GridField
 
@@ -30,6 +32,8 @@ LES_HELP = ("turbulence='les' needs a 3D LES wind-field file: pass les_field='pa
             "Make one with the les package, e.g. `les run les/configs/regular_laptop.toml` "
             "(see les/README.md; `les info <config>` estimates its cost), then point les_field "
             "at the gustenv.wind HDF5 file it writes.")
+
+log = logging.getLogger(__name__)
 
 _FIELDS: OrderedDict = OrderedDict()
 _MAX_CACHED = 32
@@ -44,20 +48,6 @@ def _cached(key, make):
     while len(_FIELDS) > _MAX_CACHED:
         _FIELDS.popitem(last=False)
     return field
-
-
-_WIND_DIGEST: list = []
-
-
-def _wind_digest() -> bytes:
-    """SHA-256 of the wind package's sources (a changed generator never reuses a stale box)."""
-    if not _WIND_DIGEST:
-        h = hashlib.sha256()
-        for f in sorted((Path(__file__).resolve().parent.parent / "wind").glob("*.py")):
-            h.update(f.name.encode())
-            h.update(f.read_bytes())
-        _WIND_DIGEST.append(h.digest())
-    return _WIND_DIGEST[0]
 
 
 def _freeze(options: dict) -> tuple:
@@ -161,16 +151,14 @@ class TurbulenceSource:
         return _cached(key, lambda: self._kaimal_from_disk(key, int(seed)))
 
     def _kaimal_from_disk(self, key, seed: int) -> WindField:
-        from gustenv.envs.cache import cache_dir
-
         folder = cache_dir(self.disk)
         if folder is None:
             return kaimal(self.case, seed=seed, **self.options)
-        h = hashlib.sha256(repr(key).encode())
-        h.update(_wind_digest())
-        path = folder / "wind" / f"kaimal_{h.hexdigest()}.h5"
-        if not path.exists():
-            path.parent.mkdir(parents=True, exist_ok=True)
+        path = entry_path("wind", cache_key("wind", ("wind",), repr(key)), folder)
+        if path.exists():
+            log.info("Kaimal box (case %s, seed %d) read from the cache: %s", self.case, seed,
+                     path)
+        else:
             kaimal(self.case, seed=seed, **self.options).save(path)
         return open_field(path, mode="memmap")
 

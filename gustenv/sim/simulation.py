@@ -233,6 +233,7 @@ class Simulation:
                                             motion=motion if self.clamped else None)
         self.state = self.integrator.state
         self.fsi_history: list[int] = []
+        self.step_walls: list[float] = []    # wall time of each step of the last run() [s]
         self.accelerator = make_accelerator(coupling, relaxation)
         # loads below ~1e-3 of the weight (at 1 g) never decide convergence
         self._load_floor = 1e-3 * beam.total_mass() * max(self.gravity, 9.81)
@@ -398,26 +399,35 @@ class Simulation:
 
     def run(self, duration: float, controls=None, recorder=None, progress: bool = False):
         """Step for ``duration`` seconds; ``controls`` is None, a dict, or a callable
-        ``f(simulation) -> dict`` evaluated every step. Returns the recorder (if any)."""
-        n = int(round(duration / self.dt))
-        bar = None
-        if progress:
-            from tqdm import tqdm
+        ``f(simulation) -> dict`` evaluated every step. Returns the recorder (if any).
 
-            bar = tqdm(total=n, unit="step", desc="flying")
+        The wall time of each step is kept in :attr:`step_walls` [s]. The progress bar
+        (``progress=True``) starts after the first step, so its rate and ETA leave out the
+        one-time numba compilation a first run spends there.
+        """
+        n = int(round(duration / self.dt))
+        if n < 1:
+            raise ValueError(f"duration must be at least one time step ({self.dt:g} s); got "
+                             f"{duration}")
+        bar = None
+        self.step_walls = []
         if recorder is not None:
             recorder.record(self)
-        t_start, wall_start = self.t, time.perf_counter()
         for _ in range(n):
+            w0 = time.perf_counter()
             cmd = controls(self) if callable(controls) else controls
             self.step(cmd)
             if recorder is not None:
                 recorder.record(self)
-            if bar is not None:
+            self.step_walls.append(time.perf_counter() - w0)
+            if progress and bar is None:
+                from tqdm import tqdm
+
+                bar = tqdm(total=n, initial=1, unit="step", desc="flying")
+            elif bar is not None:
                 bar.update(1)
-                rate = (self.t - t_start) / max(time.perf_counter() - wall_start, 1e-9)
-                bar.set_postfix(t=f"{self.t:.2f}s", sim_per_wall=f"{rate:.3f}",
-                                fsi=self.fsi_history[-1])
+            if bar is not None:
+                bar.set_postfix(t=f"{self.t:.2f}s", fsi=self.fsi_history[-1], refresh=False)
         if bar is not None:
             bar.close()
         return recorder
