@@ -7,8 +7,10 @@ nothing beside the sources is touched) and an empty gustenv cache (``GUSTENV_CAC
 runs ``gustenv fly --aircraft flexible --wind vonkarman --case regular --seed 1 --duration 5
 --plot <tmp>/flight.png`` twice: cold (every kernel compiled and written to the cache), then
 warm (every kernel loaded from it). The child interpreter times every numba dispatcher's
-``compile`` (compiling or loading from the cache, nested compiles subtracted) and the parent
-prints the median wall times and, for the first cold run, the kernels by compile time.
+``compile`` (compiling or loading from the cache, nested compiles subtracted) in CPU seconds
+(the machine is shared: CPU time does not depend on the load, wall time does) and the parent
+prints the median wall and CPU times and, for the first cold run, the kernels by compile time
+with their distinct signatures (more than one: the callers pass different array types).
 Use ``--child OUT.json`` only internally.
 """
 
@@ -45,17 +47,20 @@ def _child(out: str, argv: list[str]) -> None:
         name = f"{self.py_func.__module__}.{self.py_func.__qualname__}"
         hits = sum(self._cache_hits.values())
         stack.append(0.0)
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         try:
             return original(self, sig)
         finally:
-            total = time.perf_counter() - t0
+            total = time.process_time() - t0
             nested = stack.pop()
             if stack:
                 stack[-1] += total
-            rec = records.setdefault(name, {"seconds": 0.0, "signatures": 0, "loaded": 0})
+            rec = records.setdefault(name, {"seconds": 0.0, "signatures": 0, "loaded": 0,
+                                            "types": []})
             rec["seconds"] += total - nested
             rec["signatures"] += 1
+            if not name.startswith("numba."):
+                rec["types"].append(str(sig))
             rec["loaded"] += sum(self._cache_hits.values()) - hits
 
     dispatcher.Dispatcher.compile = timed
@@ -113,20 +118,25 @@ def main() -> None:
                      f"{statistics.median(r['cpu_s'] for r in runs):.1f}",
                      f"{statistics.median(r['import_s'] for r in runs):.1f}",
                      f"{statistics.median(comp(r) for r in runs):.1f}",
-                     f"{statistics.median(len(r['kernels']) for r in runs):.0f}",
-                     f"{statistics.median(sum(k['signatures'] for k in r['kernels'].values()) for r in runs):.0f}"])
-    print(table(rows, ["run", "wall [s]", "CPU [s]", "import [s]", "numba compile/load [s]",
-                       "dispatchers", "signatures"]))
+                     f"{statistics.median(len(r['kernels']) for r in runs):.0f}"])
+    print(table(rows, ["run", "wall [s]", "CPU [s]", "import [s]", "numba compile/load [CPU s]",
+                       "dispatchers"]))
     kernels = sorted(cold[0]["kernels"].items(), key=lambda kv: -kv[1]["seconds"])
     print(f"\nFirst cold run, {len(kernels)} dispatchers, by own compile time "
           f"(nested compiles subtracted):\n")
-    rows = [[name.replace("gustenv.", ""), f"{k['seconds']:.2f}", k["signatures"]]
+
+    def distinct(k):
+        return len(set(k["types"])) if k["types"] else "-"
+
+    rows = [[name.replace("gustenv.", ""), f"{k['seconds']:.2f}", distinct(k)]
             for name, k in kernels[:args.top]]
     rest = kernels[args.top:]
     if rest:
-        rows.append([f"({len(rest)} others)", f"{sum(k['seconds'] for _, k in rest):.2f}",
-                     sum(k["signatures"] for _, k in rest)])
-    print(table(rows, ["kernel", "compile [s]", "signatures"]))
+        rows.append([f"({len(rest)} others)", f"{sum(k['seconds'] for _, k in rest):.2f}", ""])
+    print(table(rows, ["kernel", "compile [CPU s]", "signatures"]))
+    dup = [(n, distinct(k)) for n, k in kernels if k["types"] and distinct(k) > 1]
+    print(f"\ngustenv kernels compiled for more than one signature: "
+          f"{', '.join(f'{n} ({c})' for n, c in dup) or 'none'}")
 
 
 if __name__ == "__main__":

@@ -34,6 +34,7 @@ __all__ = ["main", "build_parser", "WIND_SOURCES", "field_summary"]
 log = logging.getLogger("gustenv")
 
 AIRCRAFT = ("flexible", "stiff", "sharpy")
+WAKE_PANELS = 20                           # wake rows of fly (SHARPy's, Simulation's default)
 CASES = ("mild", "regular", "severe")      # gustenv.wind.CASES (not imported: --help stays fast)
 
 
@@ -177,8 +178,9 @@ def add_wind_commands(sub) -> None:
 def _announce_compiling() -> None:
     from gustenv.compilation import FIRST_RUN_COMPILE_S
 
-    print(f"compiling numerical kernels, first run only, ~{FIRST_RUN_COMPILE_S} s "
-          f"(more on a busy or slower machine) ...", file=sys.stderr, flush=True)
+    if log.isEnabledFor(logging.INFO):
+        print(f"compiling numerical kernels, first run only, ~{FIRST_RUN_COMPILE_S} s "
+              f"(more on a busy or slower machine) ...", file=sys.stderr, flush=True)
 
 
 def _trim(args) -> int:
@@ -237,6 +239,7 @@ def _check_fly(args) -> None:
 def _fly(args) -> int:
     from gustenv.analysis import plot_run, summary
     from gustenv.compilation import CompileWatch
+    from gustenv.envs.cache import get_model, get_trim
     from gustenv.sim import Recorder, Simulation
 
     if args.seed is None:
@@ -253,12 +256,14 @@ def _fly(args) -> int:
     with watch:
         log.info("trimming the HALE (%s) at %g m/s ...", args.aircraft, args.airspeed)
         t0 = time.perf_counter()
-        sim = Simulation(args.aircraft, wind=wind, dt=args.dt, airspeed=args.airspeed,
-                         rho=args.rho, gravity=args.gravity,
-                         position=(args.x, args.y, args.altitude))
+        model = get_model(args.aircraft)
+        tr = get_trim(model, airspeed=args.airspeed, rho=args.rho, gravity=args.gravity,
+                      dt=args.dt, wake_panels=WAKE_PANELS)
         log.info("trimmed in %.1f s: alpha %.3f deg, elevator %.3f deg, thrust %.2f N",
-                 time.perf_counter() - t0, sim.trim_result.alpha_deg,
-                 sim.trim_result.elevator_deg, sim.trim_result.thrust)
+                 time.perf_counter() - t0, tr.alpha_deg, tr.elevator_deg, tr.thrust)
+        sim = Simulation(model, wind=wind, dt=args.dt, airspeed=args.airspeed, rho=args.rho,
+                         gravity=args.gravity, position=(args.x, args.y, args.altitude),
+                         wake_panels=WAKE_PANELS, trim_result=tr)
         rec = Recorder(aircraft=args.aircraft, wind=args.wind, case=args.case, seed=args.seed,
                        dt=args.dt, airspeed=args.airspeed, duration=args.duration)
         t0 = time.perf_counter()

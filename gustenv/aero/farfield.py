@@ -556,7 +556,8 @@ def far_wake_velocity(targets: np.ndarray, groups: np.ndarray, pack: FarWake, *,
     if nt == 0 or pack.rows.size == 0:
         return out
     dt = PRECISIONS[precision]
-    groups = np.ascontiguousarray(groups, dtype=np.int64)
+    groups = np.ascontiguousarray(groups, dtype=np.int64).view()
+    groups.setflags(write=False)       # always read-only: one numba specialisation, not two
     _far_wake_kernel(targets, groups, pack.verts, pack.off, pack.rows, pack.cols, pack.gamma,
                      pack.goff, pack.tail, pack.toff, pack.row_lo, pack.row_hi, pack.row_len,
                      pack.row_off, float(opening), MAX_MERGE, float(core), float(rc) ** 4,

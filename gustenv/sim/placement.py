@@ -144,13 +144,18 @@ def lattice_grids(model, pos, rotmats, vel=None, omega=None) -> dict:
 
 def _stacked(plan, pos, rotmats, vel, omega):
     """All vertices and their velocities, (V, 3) each, surface after surface, row-major."""
-    nn = pos.shape[0]
-    z = np.zeros((nn, 3))
+    z = np.zeros((pos.shape[0], 3))
     return _place(plan.station_nodes, plan.chord_dirs, plan.vertex_station,
-                  plan.vertex_offset[:, 0], np.ascontiguousarray(pos, dtype=np.float64),
-                  np.ascontiguousarray(rotmats, dtype=np.float64),
-                  z if vel is None else np.ascontiguousarray(vel, dtype=np.float64),
-                  z if omega is None else np.ascontiguousarray(omega, dtype=np.float64))
+                  plan.vertex_offset[:, 0], _readonly(pos), _readonly(rotmats),
+                  _readonly(z if vel is None else vel), _readonly(z if omega is None else omega))
+
+
+def _readonly(a) -> np.ndarray:
+    """A read-only C-contiguous float64 view (a copy only where needed): whether the caller's
+    array is writable or not, numba sees one type and compiles one specialisation."""
+    v = np.ascontiguousarray(a, dtype=np.float64).view()
+    v.setflags(write=False)
+    return v
 
 
 @njit(cache=True)

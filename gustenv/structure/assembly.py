@@ -65,6 +65,14 @@ class BeamState:
     alpha: np.ndarray
     time: float = 0.0
 
+    def __post_init__(self):
+        # C-contiguous arrays (no copy when they already are): the kernels then see one
+        # array layout and numba compiles one specialisation of each, not two
+        for name in ("pos", "quat", "vel", "acc", "omega", "alpha"):
+            a = getattr(self, name)
+            if isinstance(a, np.ndarray) and not a.flags.c_contiguous:
+                object.__setattr__(self, name, np.ascontiguousarray(a))
+
     def rotmats(self) -> np.ndarray:
         """Nodal rotation matrices, (n_nodes, 3, 3)."""
         return rotmat_rows(np.ascontiguousarray(self.quat, dtype=float))

@@ -250,6 +250,8 @@ class Beam:
                 y /= np.linalg.norm(y)
                 q0[e, j] = quat_from_rotmat(np.column_stack([t, y, np.cross(t, y)]))
         ident = np.tile(np.array([1.0, 0, 0, 0]), (3, 1)).astype(complex)
+        # read-only, as the frozen arrays of every later call: one numba specialisation
+        q0, jk = _freeze(q0), _freeze(jk)
         eps0 = np.zeros((ne, 2, 6))
         for e in range(ne):
             eps0[e] = K.raw_strains(nodes[el[e]].astype(complex), ident, q0[e], jk[e]).real
