@@ -15,12 +15,12 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import h5py
 import numpy as np
+
+from gustenv._atomic import atomic_path
 
 __all__ = ["SnapshotSpool", "Statistics", "write_checkpoint", "read_checkpoint",
            "atomic_h5"]
@@ -33,20 +33,14 @@ class atomic_h5:
         self.path = Path(path)
 
     def __enter__(self):
-        folder = self.path.parent if str(self.path.parent) else Path(".")
-        fd, self.tmp = tempfile.mkstemp(prefix=f".{self.path.name}.", suffix=".tmp",
-                                        dir=folder)
-        os.close(fd)
+        self._atomic = atomic_path(self.path)       # the file format's atomic write (0644)
+        self.tmp = self._atomic.__enter__()
         self.f = h5py.File(self.tmp, "w")
         return self.f
 
     def __exit__(self, exc_type, exc, tb):
         self.f.close()
-        if exc_type is None:
-            os.replace(self.tmp, self.path)
-        elif os.path.exists(self.tmp):
-            os.remove(self.tmp)
-        return False
+        return self._atomic.__exit__(exc_type, exc, tb)
 
 
 class SnapshotSpool:
