@@ -8,7 +8,7 @@ examples:
   gustenv rollout --turbulence vonkarman --case regular --episodes 3 -o runs
   gustenv cache info
 
-The first run compiles the numerical kernels once (about a minute); later runs start in
+The first run compiles the numerical kernels once (about two minutes); later runs start in
 seconds. Trims and Kaimal boxes are cached on disk ($GUSTENV_CACHE_DIR, default
 ~/.cache/gustenv; see `gustenv cache info`). Each subcommand has its own --help.
 """
@@ -179,8 +179,8 @@ def _announce_compiling() -> None:
     from gustenv.compilation import FIRST_RUN_COMPILE_S
 
     if log.isEnabledFor(logging.INFO):
-        print(f"compiling numerical kernels, first run only, ~{FIRST_RUN_COMPILE_S} s "
-              f"(more on a busy or slower machine) ...", file=sys.stderr, flush=True)
+        print(f"compiling numerical kernels, first run only, ~{FIRST_RUN_COMPILE_S} s on a free "
+              f"core (longer on a busy machine) ...", file=sys.stderr, flush=True)
 
 
 def _trim(args) -> int:

@@ -1,7 +1,7 @@
 """Noticing numba compiling the kernels (a first run only), to say so and time it.
 
-The kernels are ``@njit(cache=True)``: the first run on a machine compiles them (about a
-minute, see ``benchmarks/bench_first_run.py``) and writes them beside the sources
+The kernels are ``@njit(cache=True)``: the first run on a machine compiles them (about two
+CPU minutes, see ``benchmarks/bench_first_run.py``) and writes them beside the sources
 (``__pycache__``, or ``$NUMBA_CACHE_DIR``); later runs load them in a few seconds.
 :class:`CompileWatch` listens to numba's ``numba:compile`` event, which fires only for a real
 compilation (not for a cache load), so a command can say what is happening the moment
@@ -17,9 +17,9 @@ from numba.core import event
 
 __all__ = ["CompileWatch", "FIRST_RUN_COMPILE_S"]
 
-#: Compile time of README command 1 on a fresh install [s] (benchmarks/README.md, one core of
-#: the project's 2-core test machine); what the first-run notice quotes.
-FIRST_RUN_COMPILE_S = 45
+#: Compile time of README command 1 on a fresh install [CPU s] (benchmarks/README.md: 129 CPU-s
+#: on the project's AMD EPYC test machine); what the first-run notice quotes.
+FIRST_RUN_COMPILE_S = 130
 
 
 class CompileWatch(event.Listener):

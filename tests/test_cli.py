@@ -5,6 +5,7 @@ the value and the valid range or choices and argparse's exit code 2 (issue 16). 
 validation tests replace the trim with a function that fails the test if it is reached.
 """
 
+import logging
 import os
 import re
 import stat
@@ -164,10 +165,19 @@ def test_help_is_plain_text_with_defaults_and_units(capsys):
         assert re.search(re.escape(option) + r" \S+ [^-]*" + re.escape(shown), text), option
 
 
-def test_fly_end_to_end(tmp_path, capsys):
+@pytest.fixture(scope="module")
+def flight_cache(tmp_path_factory):
+    """One disk cache for the end-to-end tests: the fly's trim serves the rollout."""
+    return tmp_path_factory.mktemp("flight_cache")
+
+
+def test_fly_end_to_end(tmp_path, capsys, caplog, monkeypatch, flight_cache):
     """Two steps of README command 1: one 'simulated s per wall s' figure, no numpy
     RuntimeWarning, the run file and figure written with mode 0644 (umask 022), and the trim
     stored in $GUSTENV_CACHE_DIR and read back by the next run."""
+    from gustenv.envs.cache import clear_memory_caches
+
+    monkeypatch.setenv("GUSTENV_CACHE_DIR", str(flight_cache))
     run_file, png = tmp_path / "run.h5", tmp_path / "flight.png"
     old = os.umask(0o022)
     try:
@@ -184,8 +194,43 @@ def test_fly_end_to_end(tmp_path, capsys):
     for f in (run_file, png):
         assert stat.S_IMODE(f.stat().st_mode) == 0o644, f
     assert [e.kind for e in diskcache.cache_entries()] == ["trim"]
+    clear_memory_caches()
+    caplog.set_level(logging.INFO, logger="gustenv")
     assert main(argv) == 0
-    assert "trim read from the cache" in capsys.readouterr().err
+    assert "trim read from the cache" in caplog.text
+
+
+def test_rollout_prints_its_summary_once(tmp_path, capsys, caplog, monkeypatch, flight_cache):
+    """`gustenv rollout`: one summary line per episode on stdout, a progress note (without
+    the load statistics) in the log."""
+    monkeypatch.setenv("GUSTENV_CACHE_DIR", str(flight_cache))
+    caplog.set_level(logging.INFO, logger="gustenv")
+    assert main(["rollout", "--turbulence", "none", "--duration", "0.05", "--episodes", "1",
+                 "-o", str(tmp_path)]) == 0
+    cap = capsys.readouterr()
+    assert cap.out.count("episode seed 0:") == 1 and cap.out.count("OOP") == 1
+    assert "episode 1 of 1 done" in caplog.text and "OOP" not in caplog.text
+
+
+def test_compile_watch_says_when_numba_compiles():
+    """CompileWatch calls its notice once, at the first real compilation, and times it; a
+    function already compiled raises no event."""
+    from numba import njit
+
+    from gustenv.compilation import CompileWatch
+
+    @njit(cache=False)
+    def twice(x):
+        return 2.0 * x
+
+    calls = []
+    with CompileWatch(lambda: calls.append(1)) as watch:
+        assert twice(1.5) == 3.0
+        assert twice(2.5) == 5.0
+    assert calls == [1] and watch.compilations >= 1 and watch.seconds > 0
+    with CompileWatch(lambda: calls.append(2)) as again:
+        twice(3.5)
+    assert calls == [1] and again.compilations == 0
 
 
 def _fake_entries(folder):
