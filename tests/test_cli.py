@@ -87,7 +87,7 @@ def test_wind_generate_and_info(tmp_path, capsys, source):
     (["fly", "--dt", "0.1", "--duration", "0.05"],
      "--duration 0.05 s is shorter than one time step (--dt 0.1 s)"),
     (["fly", "--wind", "vonkarmen"],
-     "'vonkarmen' is neither a wind source (none, vonkarman, kaimal) nor an existing file; "
+     "'vonkarmen' is neither a wind source (none, vonkarman, kaimal, mann) nor an existing file; "
      "did you mean 'vonkarman'?"),
     (["fly", "--case", "reguler"],
      "unknown case 'reguler'; valid: mild, regular, severe; did you mean 'regular'?"),

@@ -39,10 +39,10 @@ def test_env_flies_mann_deterministically(small_kwargs):
 def test_cli_fly_wind_mann():
     """`gustenv fly --wind mann` flies the default Mann box of the case: 4096 m x 51 m x 51 m,
     periodic in x, frozen at the log-law U(10 m), sigma_u = TI * U10."""
-    from gustenv.cli import _wind_for
+    from gustenv.cli import WIND_SOURCES
     from gustenv.wind import CASES
 
-    f = _wind_for("mann", "severe", 2, 120.0)
+    f = WIND_SOURCES["mann"]("severe", 2, 120.0)
     assert f.source == "mann" and f.shape == (1, 32, 32, 4096)
     assert f.periodic == (True, False, False)
     assert f.frozen_velocity[0] == CASES["severe"].mean_wind(10.0)
