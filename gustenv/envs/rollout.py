@@ -160,10 +160,10 @@ def add_rollout_command(subparsers):
     """
     p = subparsers.add_parser("rollout", help="fly recorded open-loop / baseline episodes of "
                               "the HALE env")
-    sources = ("none", "vonkarman", "kaimal", "les")     # gustenv.envs.turbulence.SOURCES
+    sources = ("none", "vonkarman", "kaimal", "mann", "les")   # envs.turbulence.SOURCES
     p.add_argument("--turbulence", default="vonkarman",
                    type=source_or_file(sources, "turbulence source"),
-                   help="none | vonkarman | kaimal | les | path to a gustenv.wind file")
+                   help="none | vonkarman | kaimal | mann | les | path to a wind file")
     p.add_argument("--case", default="regular",
                    type=choice(("mild", "regular", "severe"), "case"),
                    help="mild | regular | severe")
