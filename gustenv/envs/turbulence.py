@@ -1,11 +1,13 @@
 """Turbulence sources of the environment: which wind field an episode flies through.
 
 A :class:`TurbulenceSource` turns the env's ``turbulence`` argument into a wind field per
-episode. Stochastic sources (von Kármán, Kaimal) draw a realisation seed from the env's
+episode. Stochastic sources (von Kármán, Kaimal, Mann) draw a realisation seed from the env's
 ``np_random`` at every reset; realisations are cached in memory by
 ``(source, case, seed, options)`` so a seed seen before costs nothing (a Kaimal box takes
-~0.4 s to synthesise); Kaimal boxes are also kept on disk (``<cache_dir>/wind/<sha256>.h5``,
-keyed by the seed, the options and the wind package's source) and always flown from that file,
+~0.4 s to synthesise, a Mann box ~2 s); Kaimal and Mann boxes are also kept on disk
+(:mod:`gustenv.diskcache`: ``<cache_dir>/wind/kaimal_<key>.h5`` or ``mann_<key>.h5``, keyed
+by the gustenv version, the case, seed, options and the wind package's source) and always
+flown from that file,
 so every process flies bit-identical data and async workers synthesise each seed once. With ``pool_size = n`` the seed is drawn from ``range(n)`` so that after
 the first ``n`` resets every reset is a cache hit; ``pool_size=None`` draws a fresh 31-bit seed
 every reset.
@@ -13,23 +15,26 @@ every reset.
 
 from __future__ import annotations
 
-import hashlib
+import logging
 from collections import OrderedDict
 from pathlib import Path
 
 import numpy as np
 
-from gustenv.wind import CASES, UniformWind, WindField, kaimal, open_field, von_karman
+from gustenv.diskcache import cache_dir, cache_key, entry_path
+from gustenv.wind import CASES, UniformWind, WindField, kaimal, mann, open_field, von_karman
 from gustenv.wind.field import GridField
 
 __all__ = ["TurbulenceSource", "SOURCES", "LES_HELP"]
 
-SOURCES = ("none", "vonkarman", "kaimal", "les")
+SOURCES = ("none", "vonkarman", "kaimal", "mann", "les")
 
 LES_HELP = ("turbulence='les' needs a 3D LES wind-field file: pass les_field='path/to/field.h5'. "
             "Make one with the les package, e.g. `les run les/configs/regular_laptop.toml` "
             "(see les/README.md; `les info <config>` estimates its cost), then point les_field "
             "at the gustenv.wind HDF5 file it writes.")
+
+log = logging.getLogger(__name__)
 
 _FIELDS: OrderedDict = OrderedDict()
 _MAX_CACHED = 32
@@ -44,20 +49,6 @@ def _cached(key, make):
     while len(_FIELDS) > _MAX_CACHED:
         _FIELDS.popitem(last=False)
     return field
-
-
-_WIND_DIGEST: list = []
-
-
-def _wind_digest() -> bytes:
-    """SHA-256 of the wind package's sources (a changed generator never reuses a stale box)."""
-    if not _WIND_DIGEST:
-        h = hashlib.sha256()
-        for f in sorted((Path(__file__).resolve().parent.parent / "wind").glob("*.py")):
-            h.update(f.name.encode())
-            h.update(f.read_bytes())
-        _WIND_DIGEST.append(h.digest())
-    return _WIND_DIGEST[0]
 
 
 def _freeze(options: dict) -> tuple:
@@ -78,12 +69,13 @@ class TurbulenceSource:
     Parameters
     ----------
     turbulence : str, path or WindField
-        ``"none"``, ``"vonkarman"``, ``"kaimal"``, ``"les"``, a path to a gustenv.wind HDF5
-        file, or any :class:`~gustenv.wind.WindField`.
+        ``"none"``, ``"vonkarman"``, ``"kaimal"``, ``"mann"``, ``"les"``, a path to a wind
+        file :func:`~gustenv.wind.open_field` reads, or any :class:`~gustenv.wind.WindField`.
     case : str
         ``"mild"``, ``"regular"`` or ``"severe"``.
     options : dict
         Extra keyword arguments of :func:`~gustenv.wind.von_karman` / :func:`~gustenv.wind.kaimal`
+        / :func:`~gustenv.wind.mann`
         (e.g. ``duration``, ``y``, ``z``); for files, ``mode`` and ``method`` of
         :func:`~gustenv.wind.open_field`.
     les_field : path, optional
@@ -130,7 +122,7 @@ class TurbulenceSource:
             self.kind = "none"
             mean = self.options.get("mean_wind", CASES[case].U10)
             self.fixed = UniformWind((float(mean), 0.0, 0.0))
-        elif turbulence in ("vonkarman", "kaimal"):
+        elif turbulence in ("vonkarman", "kaimal", "mann"):
             self.kind = turbulence
         else:
             raise ValueError(f"turbulence must be one of {SOURCES}, a field-file path or a "
@@ -141,7 +133,7 @@ class TurbulenceSource:
 
     @property
     def stochastic(self) -> bool:
-        return self.kind in ("vonkarman", "kaimal")
+        return self.kind in ("vonkarman", "kaimal", "mann")
 
     def draw(self, rng: np.random.Generator) -> tuple[WindField, int]:
         """A field for a new episode and its realisation seed (-1 when deterministic)."""
@@ -158,20 +150,20 @@ class TurbulenceSource:
         key = (self.kind, self.case, int(seed), _freeze(self.options))
         if self.kind == "vonkarman":
             return _cached(key, lambda: von_karman(self.case, seed=int(seed), **self.options))
-        return _cached(key, lambda: self._kaimal_from_disk(key, int(seed)))
+        return _cached(key, lambda: self._box_from_disk(key, int(seed)))
 
-    def _kaimal_from_disk(self, key, seed: int) -> WindField:
-        from gustenv.envs.cache import cache_dir
-
+    def _box_from_disk(self, key, seed: int) -> WindField:
+        make, kind = (kaimal, "wind") if self.kind == "kaimal" else (mann, "mann")
         folder = cache_dir(self.disk)
         if folder is None:
-            return kaimal(self.case, seed=seed, **self.options)
-        h = hashlib.sha256(repr(key).encode())
-        h.update(_wind_digest())
-        path = folder / "wind" / f"kaimal_{h.hexdigest()}.h5"
-        if not path.exists():
+            return make(self.case, seed=seed, **self.options)
+        path = entry_path(kind, cache_key(kind, ("wind",), repr(key)), folder)
+        if path.exists():
+            log.info("%s box (case %s, seed %d) read from the cache: %s", self.kind, self.case,
+                     seed, path)
+        else:
             path.parent.mkdir(parents=True, exist_ok=True)
-            kaimal(self.case, seed=seed, **self.options).save(path)
+            make(self.case, seed=seed, **self.options).save(path)
         return open_field(path, mode="memmap")
 
     @staticmethod
