@@ -11,6 +11,18 @@ centroid, Γ̇ being the inertial rate of change of the ring circulation — the
 potential jump across the panel (Katz & Plotkin 2001, eq. 13.37). Summed over a ring's four
 segments this is the paper's ``ρ Γ̇ (v̂ × dl)`` with the panel-weighted velocity.
 
+The trailing-edge row is the exception: its ring reaches a quarter panel behind the trailing
+edge, into the wake, and its unsteady force is taken with half the panel area at the ring's
+leading (bound) segment — a quarter of ρ A Γ̇ n to each ring vertex, none to the two vertices
+off the surface (the distribution of SHARPy's UVLM, ``PostProc::calculate_dynamic_forces``).
+With the full area at the ring centroid the moment converges only to first order in 1/M: in
+the 2D limit against Theodorsen (harmonic plunge, k = 0.5, moment about 30 % chord) it is
++53 % / +22 % / +10 % in magnitude at M = 4 / 8 / 16, and the lift +8.2 % / +3.9 % / +1.9 %;
+with this distribution −4.0 % / −0.9 % / −0.2 % and +0.7 % / +0.2 % / +0.04 % (second order;
+``docs/torsion/README.md``, docs/verification.md item 22). On the HALE it is what the wing's
+torsion response to a gust hinges on (the moment arm is the apparent-mass force's offset from
+the elastic axis at 30 % chord).
+
 Frame G throughout; forces [N], moments [N m].
 """
 
@@ -46,7 +58,8 @@ class AeroResult:
         Total force per panel [N]: the Joukowski forces of its own four segments with its own
         circulation, plus its unsteady force.
     panel_force_unsteady : (nb, 3) float64
-        The unsteady (apparent-mass) part of ``panel_force`` [N], acting at the ring centroid.
+        The unsteady (apparent-mass) part of ``panel_force`` [N], acting at
+        ``lattice.geometry.unsteady_point`` (the ring centroid but on the trailing-edge row).
     """
 
     lattice: Lattice
@@ -68,7 +81,7 @@ class AeroResult:
         o = np.asarray(about, dtype=np.float64)
         g = self.lattice.geometry
         m = cross(self.segment_point - o, self.segment_force).sum(axis=0)
-        return m + cross(g.centroid - o, self.panel_force_unsteady).sum(axis=0)
+        return m + cross(g.unsteady_point - o, self.panel_force_unsteady).sum(axis=0)
 
     def induced_drag(self, freestream) -> float:
         """Component of the total force along the unit vector of ``freestream`` (3,) [N].
@@ -100,9 +113,10 @@ class AeroResult:
         """Loads lumped on the N+1 spanwise stations (vertex columns) of surface ``name``.
 
         A spanwise segment's force goes half to each of its two stations, a chordwise
-        segment's to its own; a panel's unsteady force half to each side. Moments are taken
-        about each station's reference point, so force and moment totals are conserved
-        exactly. Stations coincide with beam nodes when the lattice columns do.
+        segment's to its own; a panel's unsteady force half to each side, at its point of
+        action (``geometry.unsteady_point``). Moments are taken about each station's
+        reference point, so force and moment totals are conserved exactly. Stations coincide
+        with beam nodes when the lattice columns do.
 
         Parameters
         ----------
@@ -130,7 +144,7 @@ class AeroResult:
         moments = np.zeros((s.n + 1, 3))
         _geometry.station_loads(int(g.seg_off[k]), int(g.seg_off[k + 1]), g.seg_col,
                                 g.seg_spanwise, self.segment_force, self.segment_point,
-                                sl.start, s.m, s.n, self.panel_force_unsteady, g.centroid, ref,
+                                sl.start, s.m, s.n, self.panel_force_unsteady, g.unsteady_point, ref,
                                 forces, moments)
         return forces, moments
 
@@ -151,7 +165,7 @@ class AeroResult:
         # each segment to its own column (half for spanwise ones), spanwise ones also half to
         # the next column; the panels' unsteady forces half to each side
         fu = 0.5 * self.panel_force_unsteady[sl].reshape(s.m, s.n, 3)
-        xu = g.centroid[sl].reshape(s.m, s.n, 3)
+        xu = g.unsteady_point[sl].reshape(s.m, s.n, 3)
         pcol = np.broadcast_to(np.arange(s.n), (s.m, s.n)).ravel()
         idx = np.concatenate([col, col[span] + 1, pcol, pcol + 1])
         fc = np.concatenate([f * w, 0.5 * f[span], fu.reshape(-1, 3), fu.reshape(-1, 3)])
@@ -186,7 +200,7 @@ def compute_loads(lattice: Lattice, t: float, gamma: np.ndarray, gamma_dot: np.n
     panel, unsteady = np.empty((nb, 3)), np.empty((nb, 3))
     _geometry.joukowski_loads(g.seg_a, g.seg_b, np.ascontiguousarray(v_mid), g.trailing,
                               g.ring_p, g.ring_m, gamma, np.ascontiguousarray(gamma_dot, float),
-                              g.area, g.normals, float(rho), seg_force, seg_point, panel,
+                              g.unsteady_area, g.normals, float(rho), seg_force, seg_point, panel,
                               unsteady)
     return AeroResult(lattice=lattice, t=float(t), gamma=gamma, gamma_dot=gamma_dot,
                       segment_force=seg_force, segment_point=seg_point,
@@ -210,7 +224,7 @@ def compute_loads_reference(lattice: Lattice, t: float, gamma: np.ndarray,
     for c in range(3):
         panel[:, c] = (np.bincount(g.ring_p[okp], gp[okp] * f_unit[okp, c], minlength=nb)
                        - np.bincount(g.ring_m[okm], gm[okm] * f_unit[okm, c], minlength=nb))
-    unsteady = (rho * g.area * gamma_dot)[:, None] * g.normals
+    unsteady = (rho * g.unsteady_area * gamma_dot)[:, None] * g.normals
     return AeroResult(lattice=lattice, t=float(t), gamma=gamma, gamma_dot=gamma_dot,
                       segment_force=seg_force, segment_point=0.5 * (g.seg_a + g.seg_b),
                       panel_force=panel + unsteady, panel_force_unsteady=unsteady)

@@ -303,6 +303,11 @@ class LatticeGeometry:
         Collocation points [m], unit normals, body velocity there [m/s].
     centroid, area : (nb, 3), (nb,)
         Ring centroids [m] and panel areas [m²].
+    unsteady_point, unsteady_area : (nb, 3), (nb,)
+        Where each ring's unsteady force ρ A Γ̇ n acts [m] and the area A it is taken with
+        [m²]: the ring centroid and the panel area, except on the trailing-edge row, whose
+        ring ends a quarter panel behind the trailing edge: half the area, at the ring's
+        leading (bound) segment (:mod:`gustenv.aero.forces`).
     seg_a, seg_b, seg_vel : (ns, 3)
         Bound segment ends [m] and midpoint body velocity [m/s].
     ring_p, ring_m : (ns,) int64
@@ -342,6 +347,8 @@ class LatticeGeometry:
     colloc_vel: np.ndarray
     centroid: np.ndarray
     area: np.ndarray
+    unsteady_point: np.ndarray
+    unsteady_area: np.ndarray
     seg_a: np.ndarray
     seg_b: np.ndarray
     seg_vel: np.ndarray
@@ -562,9 +569,15 @@ class Lattice:
         _fastpath.force_points(seg_a, seg_b, seg_vel, force, targets[nb:], force_vel)
         rings = [R[o:e].reshape(shp) for o, e, shp in top["grids"]]
         ring_vel = [RV[o:e].reshape(shp) for o, e, shp in top["grids"]]
+        u_point, u_area = cent.copy(), area.copy()
+        for te, ring in zip(top["te"], rings):
+            le = ring[-2]                       # leading segments of the trailing-edge row
+            u_point[te] = 0.5 * (le[:-1] + le[1:])
+            u_area[te] *= 0.5
         return LatticeGeometry(
             offsets=self.offsets, rings=rings, ring_vel=ring_vel,
             colloc=colloc, normals=normals, colloc_vel=cvel, centroid=cent, area=area,
+            unsteady_point=u_point, unsteady_area=u_area,
             seg_a=seg_a, seg_b=seg_b, seg_vel=seg_vel,
             ring_p=top["rp"], ring_m=top["rm"], trailing=top["tr"],
             seg_surface=top["ss"], seg_row=top["sr"], seg_col=top["sc"],
