@@ -19,10 +19,11 @@ def rectangular_wing(span, chord, m, n, name="wing", x0=0.0, z0=0.0):
 
 
 def harmonic_2d(k, m, periods, *, plunge=0.0, pitch=0.0, pitch_axis=0.25, about=0.25,
-                last_row=None, span=1e4):
+                last_row=None, span=1e4, dt=None):
     """Lift and moment of a 2D (AR = ``span``) flat plate of chord 1 in a unit stream, ρ = 1.225,
     moving harmonically from rest: h = plunge (1 − cos ωt) [m] (down), α = pitch (1 − cos ωt)
-    [rad] (nose up) about the chord fraction ``pitch_axis``; ω = 2k (b = 0.5), Δt = c/(M U).
+    [rad] (nose up) about the chord fraction ``pitch_axis``; ω = 2k (b = 0.5), Δt = c/(M U)
+    unless ``dt`` is given.
 
     Returns the complex amplitudes (per unit span) of lift and nose-up moment about the chord
     fraction ``about`` per unit motion amplitude (−plunge or −pitch: the oscillating part is
@@ -31,7 +32,7 @@ def harmonic_2d(k, m, periods, *, plunge=0.0, pitch=0.0, pitch_axis=0.25, about=
     from gustenv.aero import UVLM, Lattice, Surface
 
     b, u = 0.5, 1.0
-    omega, dt = k * u / b, 1.0 / (m * u)
+    omega, dt = k * u / b, (1.0 / (m * u) if dt is None else dt)
     base = rectangular_wing(span, 1.0, m, 1)
     x0 = base.vertices[..., 0] - pitch_axis
 
