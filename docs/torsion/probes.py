@@ -1,23 +1,21 @@
 """Candidate causes of the gust-torsion difference against SHARPy, each switched in turn.
 
 Every probe flies the SHARPy gust case (:mod:`gust_torsion`) with one change to how the
-unsteady (apparent-mass) force reaches the beam, and prints the torsion metrics. The changes are
-made by wrapping the station-load kernel (``gustenv.aero._geometry.station_loads``), so the
-library itself is untouched:
+unsteady (apparent-mass) force ρ A Γ̇ n reaches the beam, and prints the torsion metrics. The
+changes are made by wrapping the station-load kernel (``gustenv.aero._geometry.station_loads``)
+for the run, so the library itself is untouched:
 
-* ``base``: as shipped — ρ A Γ̇ n at the ring centroid, half to each side's station;
+* ``base``: as shipped — ring centroid, the trailing-edge row at half area on its leading
+  segment (SHARPy's distribution, ``PostProc::calculate_dynamic_forces``);
+* ``previous``: the trailing-edge row at full area at its ring centroid (before this fix);
 * ``no_unsteady``: the unsteady force removed from the beam loads (SHARPy's DynamicCoupled
   default, ``include_unsteady_force_contribution = False``);
-* ``sharpy_vertices``: SHARPy's distribution (UVLM ``PostProc::calculate_dynamic_forces``): a
-  quarter to each ring vertex, the trailing-edge row's two trailing vertices skipped (half of
-  that row's force dropped, the rest at its leading segment);
-* ``panel_centroid``: at the panel (not ring) centroid, a quarter panel ahead;
-* ``gdot1``: first-order backward Γ̇ instead of second order (SHARPy's inside the FSI loop:
-  ``Aerogrid.compute_gamma_dot`` differences against the last converged step only);
-* ``sharpy``: ``sharpy_vertices`` and ``gdot1`` together.
+* ``gdot1``: first-order backward Γ̇ instead of second order — SHARPy's inside the FSI loop
+  (``Aerogrid.compute_gamma_dot`` differences against the last converged step only), so with
+  ``base`` this is SHARPy's unsteady force in full.
 
-    PYTHONPATH=$PWD python docs/torsion/probes.py [--probes base no_unsteady ...]
-        [--presets flexible stiff sharpy]
+    PYTHONPATH=$PWD python docs/torsion/probes.py [--probes base previous ...]
+        [--presets flexible stiff sharpy] [--out PREFIX]
 """
 
 from __future__ import annotations
@@ -31,7 +29,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import gust_torsion  # noqa: E402
 
-PROBES = ("base", "no_unsteady", "sharpy_vertices", "panel_centroid", "gdot1", "sharpy")
+PROBES = ("base", "previous", "no_unsteady", "gdot1")
 
 
 def _wrap(kind):
@@ -40,41 +38,33 @@ def _wrap(kind):
     original = _geometry.station_loads
 
     def station_loads(s0, s1, seg_col, seg_spanwise, seg_force, seg_point, p0, m, n, unsteady,
-                      centroid, ref, out_f, out_m):
-        u = unsteady.copy()
-        x = centroid.copy()
+                      points, ref, out_f, out_m):
+        u, x = unsteady.copy(), points.copy()
         sl = slice(p0, p0 + m * n)
-        cu = centroid[sl].reshape(m, n, 3)
-        if m > 1:
-            dc = np.empty_like(cu)
-            dc[:-1] = cu[1:] - cu[:-1]
-            dc[-1] = dc[-2]
-        else:
-            dc = np.zeros_like(cu)
-        uu = u[sl].reshape(m, n, 3)
-        xx = x[sl].reshape(m, n, 3)
+        uu, xx = u[sl].reshape(m, n, 3), x[sl].reshape(m, n, 3)
         if kind == "no_unsteady":
             uu[:] = 0.0
-        elif kind in ("sharpy_vertices", "sharpy"):
-            uu[-1] *= 0.5
-            xx[-1] = cu[-1] - 0.5 * dc[-1]
-        elif kind == "panel_centroid":
-            xx[:] = cu - 0.25 * dc
-        u[sl] = uu.reshape(-1, 3)
-        x[sl] = xx.reshape(-1, 3)
+        elif kind == "previous":
+            if m < 3:
+                raise ValueError(f"the 'previous' probe needs M >= 3; got {m}")
+            xx[-1] = 2 * xx[-2] - xx[-3]          # the trailing-edge ring's centroid
+            uu[-1] *= 2.0                           # its full area
+        u[sl], x[sl] = uu.reshape(-1, 3), xx.reshape(-1, 3)
         return original(s0, s1, seg_col, seg_spanwise, seg_force, seg_point, p0, m, n, u, x,
                         ref, out_f, out_m)
 
-    forces._geometry = type(_geometry)("_geometry_probe")
-    forces._geometry.__dict__.update(_geometry.__dict__)
-    forces._geometry.station_loads = station_loads
+    probe = type(_geometry)("_geometry_probe")
+    probe.__dict__.update(_geometry.__dict__)
+    probe.station_loads = station_loads
+    forces._geometry = probe
     return lambda: setattr(forces, "_geometry", _geometry)
 
 
 def run(kind, preset, dt=0.025):
-    undo = (lambda: None) if kind in ("base", "gdot1") else _wrap(kind)
+    """Fly the gust case with probe ``kind``; returns :func:`gust_torsion.fly`'s dict."""
+    undo = _wrap(kind) if kind in ("previous", "no_unsteady") else (lambda: None)
     try:
-        opts = {"uvlm_options": {"gamma_dot_order": 1}} if kind in ("gdot1", "sharpy") else {}
+        opts = {"uvlm_options": {"gamma_dot_order": 1}} if kind == "gdot1" else {}
         return gust_torsion.fly(preset, dt, **opts)
     finally:
         undo()
@@ -84,18 +74,19 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--probes", nargs="+", default=list(PROBES), choices=PROBES)
     p.add_argument("--presets", nargs="+", default=["flexible", "stiff", "sharpy"])
-    p.add_argument("--out", type=Path, help="write each torsion history to OUT_<probe>_<preset>.csv")
+    p.add_argument("--out", type=Path, help="write each history to OUT_<probe>_<preset>.csv")
     args = p.parse_args(argv)
+    print("| preset | probe | torsion peak [N m] | at [s] | SHARPy peak | at [s] | rel RMS | r "
+          "| OOP rel RMS |\n|---|---|---|---|---|---|---|---|---|")
     for preset in args.presets:
         ref = gust_torsion.sharpy_run(preset)
         for kind in args.probes:
             ours = run(kind, preset)
             c = gust_torsion.compare(ours, ref)
             o = gust_torsion.compare(ours, ref, "oop")
-            print(f"{preset:9s} {kind:16s} torsion peak {c['peak']:+7.2f} at {c['t_peak']:.3f} s "
-                  f"(SHARPy {c['ref_peak']:+7.2f} at {c['ref_t_peak']:.3f})  rel RMS "
-                  f"{c['rel_rms']:.3f}  r {c['corr']:.3f} | OOP rel RMS {o['rel_rms']:.3f}",
-                  flush=True)
+            print(f"| {preset} | {kind} | {c['peak']:+.2f} | {c['t_peak']:.3f} | "
+                  f"{c['ref_peak']:+.2f} | {c['ref_t_peak']:.3f} | {c['rel_rms']:.3f} | "
+                  f"{c['corr']:.3f} | {o['rel_rms']:.3f} |", flush=True)
             if args.out:
                 np.savetxt(f"{args.out}_{kind}_{preset}.csv",
                            np.column_stack([ours["t"], ours["torsion"], ours["oop"]]),
