@@ -32,6 +32,7 @@ CASES = [(4, 0.025, 20), (8, 0.025, 20), (16, 0.025, 20),
          (4, 0.0125, 40), (4, 0.00625, 80),
          (4, 0.025, 40), (4, 0.025, 80),
          (8, 0.0125, 40), (16, 0.00625, 80)]
+MATCHED = [(4, 0.025, 20), (8, 0.0125, 40), (16, 0.00625, 80)]
 
 
 def _path(preset, m, dt, rows):
@@ -94,11 +95,14 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--preset", default="flexible")
     p.add_argument("--report", action="store_true")
+    p.add_argument("--matched", action="store_true",
+                   help="only the matched refinement M = 4, 8, 16 with dt = c / (M U)")
     args = p.parse_args(argv)
+    cases = MATCHED if args.matched else CASES
     if args.report:
-        report(args.preset, CASES)
+        report(args.preset, cases)
     else:
-        run(args.preset, CASES)
+        run(args.preset, cases)
 
 
 if __name__ == "__main__":

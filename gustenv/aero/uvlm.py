@@ -11,6 +11,15 @@ Use::
 followed by :meth:`UVLM.solve` (attach the wake to the given geometry, solve Γ, compute the
 loads). A coupled (FSI) step calls ``advance`` once and ``solve`` as often as it iterates.
 :meth:`UVLM.steady` is a stateless steady VLM with a straight wake (horseshoe by default).
+
+Time step and chordwise panel: the wake is attached to the trailing-edge ring line, a quarter
+panel behind the trailing edge, so the vortex shed in a step sits Δx/4 behind it — the usual
+quarter of the step's wake panel ``U dt`` only when ``U dt`` equals the chordwise panel Δx.
+Away from that the unsteady loads carry an O(1) error: in the 2D limit against Theodorsen
+(plunge, k = 0.5, M = 16) ``U dt = 4 Δx`` puts the lift 32 % low and the moment about 30 %
+chord 89 % off, ``U dt = 2 Δx`` 12 % and 35 %, ``U dt = Δx`` 0.04 % and 0.2 %; at M = 4,
+``U dt = Δx / 2`` gives +10 % and 17 %. Refine M and dt together
+(``docs/torsion/README.md``).
 """
 
 from __future__ import annotations
