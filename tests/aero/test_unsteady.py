@@ -14,7 +14,7 @@ SPAN = 1e4
 def test_wagner_indicial_lift():
     """docs/verification.md item 13, Wagner function: impulsive start at α = 0.01 rad, AR 1e4, M = 8,
     Δt = c/(M U), unlimited wake. CL/(2πα) against φ(s): 2 % for s >= 4, 1 % for s >= 9
-    (measured +1.33 % at s = 4, +0.35 % at 10, +0.09 % at 20, +0.01 % at 50)."""
+    (measured +0.54 % at s = 4, +0.15 % at 10, +0.04 % at 20, +0.004 % at 50)."""
     m, alpha = 8, 0.01
     u = np.array([np.cos(alpha), 0.0, np.sin(alpha)])
     lift_dir = np.array([-np.sin(alpha), 0.0, np.cos(alpha)])
@@ -54,7 +54,7 @@ def _kussner(m, s_max):
 def test_kussner_gust_response_long_time():
     """docs/verification.md item 14, Küssner function, sharp-edged gust as the background flow (w0/U
     = 1e-3, wake convected by it), M = 16: ψ(s) within 2 % at s = 4, 10, 20, 50 (measured
-    +0.97 %, +0.18 %, +0.04 %, +0.005 %)."""
+    +0.22 %, +0.05 %, +0.01 %, +0.002 %)."""
     got = _kussner(16, 50)
     for s, psi in {4: 0.69454, 10: 0.85614, 20: 0.93119, 50: 0.97597}.items():
         assert got[s] == pytest.approx(psi, rel=0.02), s
@@ -62,9 +62,9 @@ def test_kussner_gust_response_long_time():
 
 def test_kussner_gust_end_of_penetration():
     """docs/verification.md item 14 at s = 2 (front at the trailing edge) and 4: ψ = 0.55081, 0.69454
-    within 2 %. The discrete gust arrival makes the error O(1/M) here (+9 % at M = 16), so
-    M = 128 (measured +1.41 %, +0.12 %)."""
-    got = _kussner(128, 4)
+    within 2 %. The discrete gust arrival makes the error O(1/M) here (+1.8 % at M = 16), so
+    M = 32 (measured +0.88 %, +0.11 %; M = 128: +0.22 %, +0.03 %)."""
+    got = _kussner(32, 4)
     assert got[2.0] == pytest.approx(0.55081, rel=0.02)
     assert got[4.0] == pytest.approx(0.69454, rel=0.02)
 
@@ -99,8 +99,8 @@ def _plunge(k, m, periods):
 def test_theodorsen_plunge(k, m, periods, magnitude, phase_deg):
     """docs/verification.md item 15, Theodorsen: plunge lift per h/b (h down) CL = π(−k² + 2ikC(k)):
     |CL| = 0.5283 at +81.6° (k = 0.1), 1.9042 at +99.4° (k = 0.5); 2 %, 2°. Harmonic fit of
-    the last period after a start from rest (measured 0.5293 at 82.3°, M = 8; 1.9219 at
-    100.0°, M = 32)."""
+    the last period after a start from rest (measured 0.5283 at 81.6°, M = 8; 1.9044 at
+    99.4°, M = 32)."""
     cl = _plunge(k, m, periods)
     assert abs(cl) == pytest.approx(magnitude, rel=0.02)
     assert np.degrees(np.angle(cl)) == pytest.approx(phase_deg, abs=2.0)
