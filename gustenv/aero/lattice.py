@@ -389,7 +389,12 @@ def _topology(shapes: tuple) -> dict:
     top["grids"] = [(e - (m + 1) * (n + 1), e, (m + 1, n + 1, 3))       # vertex range, shape
                     for e, (m, n) in zip(ends, shapes)]
     top["target_surface"] = np.concatenate([panels, top["ss"][force]])
-    for k in ("force", "target_surface"):
+    # trailing-edge rings (global) and the stacked ring vertices ending their leading segment
+    top["te_all"] = np.concatenate(top["te"])
+    top["te_lead"] = np.concatenate(
+        [e - (m + 1) * (n + 1) + (m - 1) * (n + 1) + np.arange(n)
+         for e, (m, n) in zip(ends, shapes)])
+    for k in ("force", "target_surface", "te_all", "te_lead"):
         top[k].setflags(write=False)
     return top
 
@@ -570,10 +575,9 @@ class Lattice:
         rings = [R[o:e].reshape(shp) for o, e, shp in top["grids"]]
         ring_vel = [RV[o:e].reshape(shp) for o, e, shp in top["grids"]]
         u_point, u_area = cent.copy(), area.copy()
-        for te, ring in zip(top["te"], rings):
-            le = ring[-2]                       # leading segments of the trailing-edge row
-            u_point[te] = 0.5 * (le[:-1] + le[1:])
-            u_area[te] *= 0.5
+        te, lead = top["te_all"], top["te_lead"]     # midpoints of the TE row's bound segments
+        u_point[te] = 0.5 * (R[lead] + R[lead + 1])
+        u_area[te] *= 0.5
         return LatticeGeometry(
             offsets=self.offsets, rings=rings, ring_vel=ring_vel,
             colloc=colloc, normals=normals, colloc_vel=cvel, centroid=cent, area=area,
