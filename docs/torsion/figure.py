@@ -2,7 +2,7 @@
 
 ``gust_torsion.png``: the right-wing root torsion increment in SHARPy's gust case for the three
 presets — SHARPy, gustenv before the fix (``previous``), as shipped (``base``) and with SHARPy's
-first-order Γ̇ (``gdot1``); histories from ``probes.py --out docs/torsion/histories/gust``.
+filtered first-order Γ̇ emulated (``sharpy_filter``); histories from ``probes.py --out docs/torsion/histories/gust``.
 ``theodorsen_moment.png``: the 2D moment error against Theodorsen versus M for both
 trailing-edge distributions (computed here, ~1 min).
 
@@ -28,19 +28,19 @@ def gust_figure(plt):
     for ax, preset in zip(axes, ("flexible", "stiff", "sharpy")):
         ref = gust_torsion.sharpy_run(preset)
         ax.plot(ref["t"], ref["torsion"] - ref["torsion"][0], "k-", lw=2.2, label="SHARPy")
-        for kind, style in (("previous", "C3--"), ("base", "C0-"), ("gdot1", "C2:")):
+        for kind, style in (("previous", "C3--"), ("base", "C0-"), ("sharpy_filter", "C1:")):
             a = np.loadtxt(HERE / "histories" / f"gust_{kind}_{preset}.csv", delimiter=",",
                            skiprows=1)
             c = gust_torsion.compare({"t": a[:, 0], "torsion": a[:, 1]}, ref)
             label = {"previous": "gustenv before (TE row: full area at ring centroid)",
                      "base": "gustenv now (TE row: half area on its bound segment)",
-                     "gdot1": "gustenv now, SHARPy's first-order Γ̇"}[kind]
+                     "sharpy_filter": "gustenv now, SHARPy's filtered first-order Γ̇"}[kind]
             ax.plot(a[:, 0], a[:, 1] - a[0, 1], style, lw=1.2,
                     label=f"{label}: rel RMS {c['rel_rms']:.2f}, r {c['corr']:.2f}")
         ax.set_ylabel("torsion increment [N m]")
         ax.set_title(f"{preset}", fontsize=9)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=6.5, loc="lower left")
+        ax.legend(fontsize=6, loc="upper right", framealpha=0.6)
     axes[-1].set_xlabel("t [s]")
     fig.suptitle("Root torsion, 1 − cos gust (10 m, 2 m/s), M = 4, dt = 25 ms", fontsize=10)
     fig.tight_layout()

@@ -12,7 +12,11 @@ for the run, so the library itself is untouched:
   default, ``include_unsteady_force_contribution = False``);
 * ``gdot1``: first-order backward Γ̇ instead of second order — SHARPy's inside the FSI loop
   (``Aerogrid.compute_gamma_dot`` differences against the last converged step only), so with
-  ``base`` this is SHARPy's unsteady force in full.
+  ``base`` this is SHARPy's unsteady force without its filter;
+* ``sharpy_filter``: ``gdot1`` and SHARPy's ``gamma_dot_filtering`` (6, made odd: 7, the value
+  of SHARPy's HALE cases): ``StepUvlm.filter_gamma_dot`` replaces every panel's Γ̇ by the last
+  sample of ``scipy.signal.wiener`` over its history (the filtered Γ̇ of every earlier step,
+  then the current raw one), a centred window applied at the end of the record.
 
     PYTHONPATH=$PWD python docs/torsion/probes.py [--probes base previous ...]
         [--presets flexible stiff sharpy] [--out PREFIX]
@@ -29,7 +33,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import gust_torsion  # noqa: E402
 
-PROBES = ("base", "previous", "no_unsteady", "gdot1")
+PROBES = ("base", "previous", "no_unsteady", "gdot1", "sharpy_filter")
 
 
 def _wrap(kind):
@@ -60,9 +64,40 @@ def _wrap(kind):
     return lambda: setattr(forces, "_geometry", _geometry)
 
 
+def _wrap_filter(window=7):
+    """SHARPy's Wiener filter of Γ̇ on UVLM._gamma_dot (first-order Γ̇ underneath)."""
+    from scipy.signal import wiener
+
+    from gustenv.aero.uvlm import UVLM
+
+    gamma_dot, advance = UVLM._gamma_dot, UVLM.advance    # restored by undo()
+
+    def filtered(self, gamma):
+        raw = (gamma - self._hist[0]) / self.dt          # SHARPy's first-order Γ̇
+        hist = self.__dict__.setdefault("_probe_gd", [np.zeros_like(raw)])
+        series = np.vstack(hist + [raw])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = np.array([wiener(series[:, i], window)[-1] for i in range(raw.size)])
+        out[~np.isfinite(out)] = raw[~np.isfinite(out)]   # a constant window: 0/0 in wiener
+        self._probe_last = out
+        return out
+
+    def advance_(self, t=None):
+        if hasattr(self, "_probe_last"):
+            self._probe_gd.append(self._probe_last)
+        return advance(self, t)
+
+    UVLM._gamma_dot, UVLM.advance = filtered, advance_
+
+    def undo():
+        UVLM._gamma_dot, UVLM.advance = gamma_dot, advance
+    return undo
+
+
 def run(kind, preset, dt=0.025):
     """Fly the gust case with probe ``kind``; returns :func:`gust_torsion.fly`'s dict."""
-    undo = _wrap(kind) if kind in ("previous", "no_unsteady") else (lambda: None)
+    undo = (_wrap(kind) if kind in ("previous", "no_unsteady")
+            else _wrap_filter() if kind == "sharpy_filter" else (lambda: None))
     try:
         opts = {"uvlm_options": {"gamma_dot_order": 1}} if kind == "gdot1" else {}
         return gust_torsion.fly(preset, dt, **opts)

@@ -21,7 +21,11 @@ the 2D limit against Theodorsen (harmonic plunge, k = 0.5, moment about 30 % cho
 with this distribution −4.0 % / −0.9 % / −0.2 % and +0.7 % / +0.2 % / +0.04 % (second order;
 ``docs/torsion/README.md``, docs/verification.md item 22). On the HALE it is what the wing's
 torsion response to a gust hinges on (the moment arm is the apparent-mass force's offset from
-the elastic axis at 30 % chord).
+the elastic axis at 30 % chord). Γ̇ is a second-order backward difference, unfiltered; SHARPy's
+HALE runs filter a first-order one (``gamma_dot_filtering``: a centred Wiener window at the end
+of the record), which puts the 2D moment 45–92 % off Theodorsen's at k = 0.5–1 and is the rest
+of the gust-torsion difference against SHARPy (``docs/torsion/README.md``, with the figure
+``docs/torsion/gust_torsion.png``).
 
 Frame G throughout; forces [N], moments [N m].
 """
