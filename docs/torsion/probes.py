@@ -64,10 +64,26 @@ def _wrap(kind):
     return lambda: setattr(forces, "_geometry", _geometry)
 
 
+def _wiener_last(series, window):
+    """Last row of ``scipy.signal.wiener(series[:, i], window)`` for every column i at once
+    (the same arithmetic: zero-padded centred moving mean and variance, noise = the mean of
+    the local variances over the record)."""
+    h = window // 2
+    pad = np.zeros((h, series.shape[1]))
+    x = np.vstack([pad, series, pad])
+    c1 = np.vstack([np.zeros((1, x.shape[1])), np.cumsum(x, axis=0)])
+    c2 = np.vstack([np.zeros((1, x.shape[1])), np.cumsum(x * x, axis=0)])
+    n = series.shape[0]
+    mean = (c1[window:window + n] - c1[:n]) / window
+    var = (c2[window:window + n] - c2[:n]) / window - mean * mean
+    noise = var.mean(axis=0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        last = (series[-1] - mean[-1]) * (1 - noise / var[-1]) + mean[-1]
+    return np.where(var[-1] < noise, mean[-1], last)
+
+
 def _wrap_filter(window=7):
     """SHARPy's Wiener filter of Γ̇ on UVLM._gamma_dot (first-order Γ̇ underneath)."""
-    from scipy.signal import wiener
-
     from gustenv.aero.uvlm import UVLM
 
     gamma_dot, advance = UVLM._gamma_dot, UVLM.advance    # restored by undo()
@@ -75,10 +91,9 @@ def _wrap_filter(window=7):
     def filtered(self, gamma):
         raw = (gamma - self._hist[0]) / self.dt          # SHARPy's first-order Γ̇
         hist = self.__dict__.setdefault("_probe_gd", [np.zeros_like(raw)])
-        series = np.vstack(hist + [raw])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            out = np.array([wiener(series[:, i], window)[-1] for i in range(raw.size)])
-        out[~np.isfinite(out)] = raw[~np.isfinite(out)]   # a constant window: 0/0 in wiener
+        out = _wiener_last(np.vstack(hist + [raw]), window)
+        bad = ~np.isfinite(out)
+        out[bad] = raw[bad]                     # a constant window: 0/0 in wiener
         self._probe_last = out
         return out
 

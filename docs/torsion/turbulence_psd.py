@@ -1,8 +1,9 @@
-"""Root-torsion spectrum of the flexible HALE in von Kármán turbulence, with the shipped
-unsteady-force distribution and with the previous one (:mod:`probes`).
+"""Root-torsion spectrum of the flexible HALE in von Kármán turbulence: as shipped, with the
+previous unsteady-force distribution, and with SHARPy's filtered Γ̇ emulated (:mod:`probes`).
 
 Flies ``--duration`` s (default 40) of the regular-case von Kármán field (seed 1) open loop and
-prints the torsion power in bands (Welch, 8 s segments) for both, and their ratio. The SHARPy
+prints the torsion power in bands (Welch, 8 s segments) for each, and their ratios to the
+shipped one. The SHARPy
 turbulence run the issue quotes is not in the repository, so this measures only the direction
 and size of the change (the issue: SHARPy's 2-5 Hz torsion power 3-13x ours, ours more above
 10 Hz).
@@ -30,7 +31,8 @@ def fly(kind, duration, dt=0.025):
     from gustenv.wind import von_karman
 
     wind = von_karman("regular", duration=300.0, seed=1)
-    undo = probes._wrap(kind) if kind == "previous" else (lambda: None)
+    undo = (probes._wrap(kind) if kind == "previous"
+            else probes._wrap_filter() if kind == "sharpy_filter" else (lambda: None))
     try:
         sim = Simulation("flexible", wind, dt)
         out = []
@@ -48,19 +50,20 @@ def main(argv=None):
     args = p.parse_args(argv)
     dt = 0.025
     psd = {}
-    for kind in ("base", "previous"):
+    kinds = ("base", "previous", "sharpy_filter")
+    for kind in kinds:
         x = fly(kind, args.duration, dt)
-        f, s = welch(x - x.mean(), fs=1 / dt, nperseg=int(8 / dt))
-        psd[kind] = (f, s, x.std())
-    print(f"torsion std: base {psd['base'][2]:.2f} N m, previous {psd['previous'][2]:.2f} N m")
-    print("| band [Hz] | power base [(N m)^2] | power previous | ratio base/previous |")
+        f, p_ = welch(x - x.mean(), fs=1 / dt, nperseg=int(8 / dt))
+        psd[kind] = (f, p_, x.std())
+    print("torsion std [N m]: " + ", ".join(f"{k} {psd[k][2]:.2f}" for k in kinds))
+    print("| band [Hz] | power now [(N m)^2] | before / now | SHARPy's filtered Γ̇ / now |")
     print("|---|---|---|---|")
     f = psd["base"][0]
     for lo, hi in BANDS:
         sel = (f >= lo) & (f < hi)
-        pb = np.trapezoid(psd["base"][1][sel], f[sel])
-        pp = np.trapezoid(psd["previous"][1][sel], f[sel])
-        print(f"| {lo:g}-{hi:g} | {pb:.3g} | {pp:.3g} | {pb / pp:.2f} |")
+        pw = {k: np.trapezoid(psd[k][1][sel], f[sel]) for k in kinds}
+        print(f"| {lo:g}-{hi:g} | {pw['base']:.3g} | {pw['previous'] / pw['base']:.2f} | "
+              f"{pw['sharpy_filter'] / pw['base']:.2f} |")
 
 
 if __name__ == "__main__":
