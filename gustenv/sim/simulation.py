@@ -41,10 +41,10 @@ __all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_DIRECT", "UVLM_EXA
 #: wake's velocity (float32, θ = 0.25: :mod:`gustenv.aero.farfield`) is reused at points
 #: that moved < 5 mm, the first wake row's while no point moved > 1 mm. Measured on the
 #: flexible HALE in regular von Kármán turbulence against the exact UVLM
-#: (``benchmarks/bench_uvlm_accuracy.py``): root moments within 0.052 N m over 40 open-loop
-#: steps (ranges 374 N m in-plane, 121 N m out-of-plane) and 0.109 N m over 60 steps of
-#: random elevator and aileron commands (ranges 342 / 127 N m), against 0.043 / 0.078 N m
-#: between exact solves at the FSI tolerance 1e-4 and converged to 1e-6.
+#: (``benchmarks/bench_uvlm_accuracy.py``): root moments within 0.060 N m over 40 open-loop
+#: steps (ranges 288 N m in-plane, 113 N m out-of-plane) and 0.093 N m over 60 steps of
+#: random elevator and aileron commands (ranges 350 / 119 N m), against 0.049 / 0.058 N m
+#: between exact solves at the FSI tolerance 1e-4 and converged to 1e-6 (issue 13 rerun).
 UVLM_DEFAULTS = {"bound_solver": "refined", "refine_tol": 1e-3, "anchor_tol": 2e-3,
                  "velocity_reuse_tol": 5e-2, "wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3,
                  "far_wake_opening": 0.25, "far_wake_precision": "single"}
