@@ -56,9 +56,15 @@ def _kaimal(case, seed, duration):
     return kaimal(case, seed=seed, duration=max(250.0, duration))
 
 
+def _mann(case, seed, duration):
+    from gustenv.wind import mann
+
+    return mann(case, seed=seed)           # 4096 m long, periodic in x: any duration
+
+
 #: Named wind sources of ``gustenv fly --wind``: name -> factory(case, seed, duration [s]).
 #: Register a new source with one line here.
-WIND_SOURCES = {"none": _none, "vonkarman": _vonkarman, "kaimal": _kaimal}
+WIND_SOURCES = {"none": _none, "vonkarman": _vonkarman, "kaimal": _kaimal, "mann": _mann}
 
 
 class _Parser(argparse.ArgumentParser):

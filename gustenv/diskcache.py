@@ -2,8 +2,9 @@
 
 Where: ``$GUSTENV_CACHE_DIR`` if set, else ``~/.cache/gustenv``; inside it ``trim/<key>.pkl``
 (pickled :class:`~gustenv.sim.TrimResult`, written by :mod:`gustenv.envs.cache`) and
-``wind/kaimal_<key>.h5`` (gustenv.wind files, :mod:`gustenv.envs.turbulence`). Only load a
-cache folder you (or code you trust) wrote: trims are pickles.
+``wind/kaimal_<key>.h5``, ``wind/mann_<key>.h5`` (gustenv.wind files,
+:mod:`gustenv.envs.turbulence`). Only load a cache folder you (or code you trust) wrote: trims
+are pickles.
 
 Keys: an entry's name is the SHA-256 of its kind, the gustenv version, the Python and NumPy
 versions, the source text of every gustenv subpackage the result depends on, and the
@@ -33,7 +34,8 @@ __all__ = ["CACHE_ENV", "KINDS", "CacheEntry", "cache_dir", "cache_key", "entry_
 CACHE_ENV = "GUSTENV_CACHE_DIR"
 
 #: Entry kinds: subfolder and file pattern.
-KINDS = {"trim": ("trim", "*.pkl"), "wind": ("wind", "kaimal_*.h5")}
+KINDS = {"trim": ("trim", "*.pkl"), "wind": ("wind", "kaimal_*.h5"),
+         "mann": ("wind", "mann_*.h5")}
 
 _PACKAGE = Path(__file__).resolve().parent
 _DIGESTS: dict = {}
