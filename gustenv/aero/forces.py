@@ -19,7 +19,7 @@ With the full area at the ring centroid the moment converges only to first order
 the 2D limit against Theodorsen (harmonic plunge, k = 0.5, moment about 30 % chord) it is
 +53 % / +22 % / +10 % in magnitude at M = 4 / 8 / 16, and the lift +8.2 % / +3.9 % / +1.9 %;
 with this distribution −4.0 % / −0.9 % / −0.2 % and +0.7 % / +0.2 % / +0.04 % (second order;
-``docs/torsion/README.md``, docs/verification.md item 22). On the HALE it is what the wing's
+``docs/torsion/README.md``, docs/verification.md item 26). On the HALE it is what the wing's
 torsion response to a gust hinges on (the moment arm is the apparent-mass force's offset from
 the elastic axis at 30 % chord). Γ̇ is a second-order backward difference, unfiltered; SHARPy's
 HALE runs filter a first-order one (``gamma_dot_filtering``: a centred Wiener window at the end

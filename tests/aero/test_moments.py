@@ -1,4 +1,4 @@
-"""Pitching-moment verification in the 2D limit: docs/verification.md items 22, 23 and 24
+"""Pitching-moment verification in the 2D limit: docs/verification.md items 26, 27 and 28
 (Theodorsen's moment for harmonic pitch and plunge, Wagner's and Küssner's centres of
 pressure). The 2D limit is a wing of span 1e4 chords with one spanwise panel, chord 1, U = 1."""
 
@@ -26,7 +26,7 @@ def _theory(k, motion, about):
 @pytest.mark.parametrize("k", [0.1, 0.5, 1.0])
 @pytest.mark.parametrize("motion", ["plunge", "pitch"])
 def test_theodorsen_moment(motion, k):
-    """docs/verification.md item 22: harmonic plunge and pitch about the quarter chord, k = 0.1,
+    """docs/verification.md item 26: harmonic plunge and pitch about the quarter chord, k = 0.1,
     0.5, 1, M = 8, Δt = c/(M U): the moment about the quarter chord (all non-circulatory) and
     about 30 % chord (the HALE's elastic axis: circulatory and non-circulatory), and the lift,
     within 2.5 % in magnitude and 1.5° in phase of Theodorsen's (measured worst: 1.7 %, 0.9°)."""
@@ -45,7 +45,7 @@ def test_theodorsen_moment(motion, k):
 
 @pytest.mark.slow
 def test_theodorsen_moment_second_order():
-    """docs/verification.md item 22, converged: plunge at k = 1 with M = 16 (Δt = c/(M U)): the
+    """docs/verification.md item 26, converged: plunge at k = 1 with M = 16 (Δt = c/(M U)): the
     moment about 30 % chord within 0.6 % and 0.3° (measured 0.38 %, 0.21°), and the error falls
     by more than 3x from M = 8 (second order; measured 4.1x). A full-area unsteady force at the
     trailing-edge ring's centroid is first order (+10 % at M = 16, k = 0.5)."""
@@ -84,7 +84,7 @@ def _centre_of_pressure(m, s_values, gust=False):
 
 
 def test_wagner_centre_of_pressure():
-    """docs/verification.md item 23, Wagner: after a step in α the lift (circulatory, the
+    """docs/verification.md item 27, Wagner: after a step in α the lift (circulatory, the
     non-circulatory part being the impulse at s = 0) acts at the quarter chord: M = 8, centre
     of pressure within 0.01 c of c/4 for s = 0.5 ... 10 (measured 0.2443 at s = 0.5, 0.2497
     at s = 2)."""
@@ -93,7 +93,7 @@ def test_wagner_centre_of_pressure():
 
 
 def test_kussner_centre_of_pressure():
-    """docs/verification.md item 24, von Kármán & Sears (1938): a sharp-edged gust's lift acts
+    """docs/verification.md item 28, von Kármán & Sears (1938): a sharp-edged gust's lift acts
     at the quarter chord throughout the penetration and after it: M = 16, centre of pressure
     within 0.012 c of c/4 at s = 0.25 ... 4 (measured 0.2467 at s = 0.25, 0.2595 at s = 2 when
     the front crosses the trailing edge, 0.2500 at s = 4)."""

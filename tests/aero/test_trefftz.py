@@ -1,4 +1,4 @@
-"""Trefftz-plane induced drag: docs/verification.md item 25."""
+"""Trefftz-plane induced drag: docs/verification.md item 29."""
 
 import numpy as np
 import pytest
@@ -13,7 +13,7 @@ RHO = 1.225
 
 @pytest.mark.parametrize("aspect_ratio", [4, 8, 16])
 def test_trefftz_elliptic_wing(aspect_ratio):
-    """docs/verification.md item 25: elliptic flat plate (8 × 40 panels) at α = 1°: Trefftz-plane
+    """docs/verification.md item 29: elliptic flat plate (8 × 40 panels) at α = 1°: Trefftz-plane
     induced drag CDi = CL²/(π AR) within 0.5 % (measured e = 0.9975, 0.9984, 0.9991 for AR 4, 8,
     16) and Trefftz lift = near-field lift within 0.1 %."""
     lattice, area = _elliptic(aspect_ratio, 8, 40)
