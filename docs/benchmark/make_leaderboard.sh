@@ -2,8 +2,11 @@
 # Regenerate the committed leaderboards (docs/benchmark/<task>/) on the first 3 test seeds.
 # Episodes are cached in <task>/episodes/ (git-ignored), so the run can be split over
 # processes (--fly-only) and resumed; the final call writes leaderboard.md/.csv and the plots.
-# Cost: ~25 s of CPU per 30 s episode on a free core; 8 controllers x 3 seeds per task.
+# The cache key holds the task, controller, gains/policy and seed, not the code: after a change
+# to the solvers, fly afresh (the default; RESUME=1 keeps the cached episodes).
+# Cost: ~10-25 s of CPU per 30 s episode on a free core; 6 controllers x 3 seeds per task.
 set -euo pipefail
+if [ "${RESUME:-0}" != 1 ]; then rm -rf docs/benchmark/HALE-*/episodes; fi
 export OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 for task in HALE-VK-regular HALE-Kaimal-severe; do
   ctrl="none,pitch_damper,load_feedback,load_feedback@k_oop=2,preview"

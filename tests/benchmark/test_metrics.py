@@ -26,7 +26,7 @@ def _history(n_periods=5, f=0.5, dt=0.05, A=(80.0, 60.0), T=(4.0, 3.0), C=np.deg
 
 
 def test_episode_metrics_of_sinusoids():
-    """docs/verification.md item 26. A sinusoid of amplitude A sampled over whole periods (20
+    """docs/verification.md item 30. A sinusoid of amplitude A sampled over whole periods (20
     samples a period, the end point repeating the start) has RMS A/sqrt(2) up to the one
     repeated sample; pooling two wings of amplitudes A1, A2 gives sqrt((A1^2 + A2^2) / 4); the
     sampled peak is max(A1, A2) (t = 0.5 s is a sample). Finite-difference rates of
@@ -51,7 +51,7 @@ def test_episode_metrics_of_sinusoids():
 
 
 def test_summary_interval_and_change():
-    """docs/verification.md item 27. Values 1, 2, 3: mean 2, sample std 1, t(0.975, 2) =
+    """docs/verification.md item 31. Values 1, 2, 3: mean 2, sample std 1, t(0.975, 2) =
     4.302653, so the 95 % half-width is 4.302653 / sqrt(3) = 2.48414; one episode has no
     interval; the change of 30 against 40 is -25 %."""
     rows = [{"oop_rms": v} for v in (1.0, 2.0, 3.0)]
