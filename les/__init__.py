@@ -17,19 +17,24 @@ poisson       spectral pressure solver and projection
 timestepping  low-storage RK3, CFL time step
 parallel      2D pencil decomposition with Alltoall transposes
 solver        the steppable LES
-run, output   run driver, snapshots/statistics/checkpoints
-config, cost  TOML configuration, cost estimate
+refine        coarse grids of the staged spin-up, spectral/compact refinement
+run, output   run driver (staged plan), snapshots/statistics/history/checkpoints
+config, cost  TOML configuration, cost estimate of the plan
+fields        default location of the finished fields of the paper's cases
 cli           the ``les`` command
 """
 
 from les.compact import (PeriodicAxis, ZOperator, kprime_collocated, kprime_staggered,
                          transfer_midpoint, z_operator)
-from les.config import Config, config_from_dict, load_config
-from les.cost import estimate_cost
+from les.config import Config, StageConfig, config_from_dict, load_config
+from les.cost import CostEstimate, StageCost, estimate_cost
+from les.fields import CASES, case_config_path, case_field_path, field_path
 from les.filters import SpectralTestFilter, filter_coefficients, filter_transfer
 from les.grid import Grid
 from les.parallel import Decomposition
+from les.output import History, read_history
 from les.poisson import PressureSolver
+from les.refine import coarse_grid, refine_component
 from les.run import Run, RunResult
 from les.sgs import KAPPA, mason_thomson_cs, smagorinsky_stress
 from les.solver import LES, SimulationBlowUp, StepInfo
@@ -38,7 +43,9 @@ from les.wall import wall_coefficient, wall_stress
 
 __all__ = [
     "LES", "StepInfo", "SimulationBlowUp", "Grid", "Decomposition", "PressureSolver",
-    "Run", "RunResult", "Config", "load_config", "config_from_dict", "estimate_cost",
+    "Run", "RunResult", "Config", "StageConfig", "load_config", "config_from_dict",
+    "estimate_cost", "CostEstimate", "StageCost", "CASES", "field_path", "case_field_path",
+    "case_config_path", "History", "read_history", "coarse_grid", "refine_component",
     "PeriodicAxis", "ZOperator", "z_operator", "kprime_collocated", "kprime_staggered",
     "transfer_midpoint", "filter_coefficients", "filter_transfer", "SpectralTestFilter",
     "KAPPA", "mason_thomson_cs", "smagorinsky_stress", "wall_coefficient", "wall_stress",

@@ -68,7 +68,16 @@ def cmd_info(args) -> int:
     from les.config import load_config
     from les.cost import estimate_cost
     cfg = load_config(args.config)
-    print(estimate_cost(cfg, us_per_point_step=args.us_per_point).report())
+    est = estimate_cost(cfg, us_per_point_step=args.us_per_point)
+    if args.json:
+        import json
+        from les.fields import case_field_path
+        data = est.as_dict()
+        data["config"] = str(args.config)
+        data["field_path"] = str(case_field_path(cfg))
+        print(json.dumps(data, indent=2))
+    else:
+        print(est.report())
     return 0
 
 
@@ -94,10 +103,12 @@ def main(argv=None) -> int:
     r.add_argument("--output", default=None, help="override output.directory")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(func=cmd_run)
-    i = sub.add_parser("info", help="grid, steps and estimated cost of a config")
+    i = sub.add_parser("info", help="grid, stages, steps per stage, estimated core-hours and "
+                       "output size of a config")
     i.add_argument("config")
     i.add_argument("--us-per-point", type=float, default=None,
                    help="measured µs per point per step (default: the benchmark figure)")
+    i.add_argument("--json", action="store_true", help="print the plan as JSON")
     i.set_defaults(func=cmd_info)
     v = sub.add_parser("validate", help="small ABL run with the statistical checks")
     v.add_argument("--output", default="les_validate")

@@ -1,15 +1,22 @@
 """Run configuration of ``les run config.toml``: frozen dataclasses validated when built.
 
-A config file has five tables; every key is optional except the case and the grid::
+A config file has five tables and an optional array of spin-up stages; every key is optional
+except the case and the grid::
 
     [case]      name, u_star [m/s], z0 [m]
     [domain]    lx, ly, lz [m]; nx, ny, nz (nodes; nz includes both walls)
     [numerics]  cfl (target, or dt [s] for a fixed step), cfl_max, alpha_f,
                 perturbation (initial noise std / u*), seed
-    [run]       spinup [s], duration [s] (sampling window), progress_every [steps],
-                checkpoint_every [steps]
+    [run]       spinup [s] (total, from t = 0 to the start of sampling), duration [s]
+                (sampling window), progress_every [steps], checkpoint_every [steps]
     [output]    directory, interval [s] (snapshots), z_max [m] (top of the written
-                sub-volume), stats_interval [s]
+                sub-volume), stats_interval [s], history_interval [s]
+    [[stages]]  coarsen (power of two), duration [s] — spin-up stages on coarser grids,
+                coarsest first; the rest of run.spinup adapts on the target grid
+
+A staged plan is refused before running when a stage's coarsening does not divide the target
+grid, when z0 is not below the first pressure level Δz/2 of a stage's grid, or when the
+stages take the whole spin-up (nothing left to adapt on the target grid).
 
 Unknown tables or keys and out-of-range values raise ``ValueError`` naming them.
 """
@@ -23,7 +30,8 @@ from pathlib import Path
 
 from les.grid import Grid
 
-__all__ = ["CaseConfig", "NumericsConfig", "RunConfig", "OutputConfig", "Config", "load_config"]
+__all__ = ["CaseConfig", "NumericsConfig", "RunConfig", "OutputConfig", "StageConfig", "Config",
+           "load_config"]
 
 
 def _positive(name, value, allow_zero=False):
@@ -93,17 +101,35 @@ class RunConfig:
 
 @dataclass(frozen=True)
 class OutputConfig:
-    """Output folder, snapshot interval [s], sub-volume top z_max [m], statistics interval [s]."""
+    """Output folder, snapshot interval [s], sub-volume top z_max [m], statistics interval [s],
+    spin-up history interval [s] (u*, TKE and profiles against time, every stage)."""
 
     directory: str = "les_output"
     interval: float = 1.0
     z_max: float = 100.0
     stats_interval: float = 1.0
+    history_interval: float = 10.0
 
     def __post_init__(self):
         _positive("output.interval [s]", self.interval)
         _positive("output.z_max [m]", self.z_max)
         _positive("output.stats_interval [s]", self.stats_interval)
+        _positive("output.history_interval [s]", self.history_interval)
+
+
+@dataclass(frozen=True)
+class StageConfig:
+    """One spin-up stage: the target grid coarsened ``coarsen`` times (a power of two >= 2)
+    in x, y and z, run for ``duration`` [s]."""
+
+    coarsen: int
+    duration: float
+
+    def __post_init__(self):
+        c = self.coarsen
+        if int(c) != c or c < 2 or int(c) & (int(c) - 1):
+            raise ValueError(f"stages.coarsen must be a power of two >= 2, got {c}")
+        _positive("stages.duration [s]", self.duration)
 
 
 @dataclass(frozen=True)
@@ -115,6 +141,7 @@ class Config:
     numerics: NumericsConfig = field(default_factory=NumericsConfig)
     run: RunConfig = field(default_factory=RunConfig)
     output: OutputConfig = field(default_factory=OutputConfig)
+    stages: tuple[StageConfig, ...] = ()
     source: str = ""
 
     def __post_init__(self):
@@ -124,6 +151,36 @@ class Config:
         if self.output.z_max > self.grid.lz:
             raise ValueError(f"output.z_max = {self.output.z_max} m must lie in (0, lz = "
                              f"{self.grid.lz}] m")
+        factors = [s.coarsen for s in self.stages]
+        if any(a <= b for a, b in zip(factors, factors[1:])):
+            raise ValueError(f"stages must go from coarse to fine (strictly decreasing "
+                             f"coarsen), got coarsen = {factors}")
+        for i, g in enumerate(self.stage_grids()):
+            if not self.case.z0 < g.dz / 2:
+                raise ValueError(f"case.z0 = {self.case.z0} m is not below the first level "
+                                 f"dz/2 = {g.dz / 2:.4g} m of stage {i + 1} (coarsen = "
+                                 f"{factors[i]}, {g.nx} x {g.ny} x {g.nz})")
+        coarse_time = sum(s.duration for s in self.stages)
+        if self.stages and not self.run.spinup > coarse_time:
+            raise ValueError(f"run.spinup = {self.run.spinup} s is not longer than the "
+                             f"coarse stages ({coarse_time} s): no time is left to adapt on "
+                             f"the target grid before sampling")
+
+    def stage_grids(self) -> list[Grid]:
+        """The grids of the coarse spin-up stages (coarsest first)."""
+        from les.refine import coarse_grid
+        out = []
+        for i, s in enumerate(self.stages):
+            try:
+                out.append(coarse_grid(self.grid, s.coarsen))
+            except ValueError as exc:
+                raise ValueError(f"stage {i + 1}: {exc}") from None
+        return out
+
+    @property
+    def adapt_time(self) -> float:
+        """Spin-up time on the target grid [s] (after the coarse stages)."""
+        return self.run.spinup - sum(s.duration for s in self.stages)
 
     @property
     def output_levels(self) -> int:
@@ -138,6 +195,9 @@ class Config:
                 d[f"{name}.{k}"] = v
         for k in ("lx", "ly", "lz", "nx", "ny", "nz"):
             d[f"domain.{k}"] = getattr(self.grid, k)
+        for i, s in enumerate(self.stages):
+            d[f"stages.{i + 1}.coarsen"] = s.coarsen
+            d[f"stages.{i + 1}.duration"] = s.duration
         return d
 
 
@@ -156,10 +216,10 @@ def _build(cls, table: dict, where: str):
 
 def config_from_dict(data: dict, source: str = "") -> Config:
     """Build a :class:`Config` from the parsed TOML tables."""
+    valid_tables = set(_TABLES) | {"domain", "stages"}
     for key in data:
-        if key not in set(_TABLES) | {"domain"}:
-            raise ValueError(f"unknown table [{key}]; valid tables: "
-                             f"{sorted(set(_TABLES) | {'domain'})}")
+        if key not in valid_tables:
+            raise ValueError(f"unknown table [{key}]; valid tables: {sorted(valid_tables)}")
     if "case" not in data or "domain" not in data:
         raise ValueError("a config needs the tables [case] and [domain]")
     dom = dict(data["domain"])
@@ -181,6 +241,14 @@ def config_from_dict(data: dict, source: str = "") -> Config:
              "numerics": _build(NumericsConfig, num, "numerics"),
              "run": _build(RunConfig, data.get("run", {}), "run"),
              "output": _build(OutputConfig, data.get("output", {}), "output")}
+    stages = data.get("stages", [])
+    if not isinstance(stages, list):
+        raise ValueError("stages must be an array of tables ([[stages]] in TOML)")
+    for i, st in enumerate(stages):
+        missing = [k for k in ("coarsen", "duration") if k not in st]
+        if missing:
+            raise ValueError(f"stage {i + 1} ([[stages]]) is missing {missing}")
+    parts["stages"] = tuple(_build(StageConfig, st, "stages") for st in stages)
     return Config(grid=grid, source=source, **parts)
 
 

@@ -22,7 +22,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-__all__ = ["SnapshotSpool", "Statistics", "write_checkpoint", "read_checkpoint",
+__all__ = ["SnapshotSpool", "Statistics", "History", "read_history", "write_checkpoint",
+           "read_checkpoint",
            "atomic_h5"]
 
 
@@ -266,3 +267,81 @@ def read_checkpoint(path, model, stats: Statistics | None) -> dict:
         if stats is not None and "stats" in f:
             stats.restore({k: f["stats"][k][()] for k in f["stats"]})
     return counters
+
+
+class History:
+    """Plane-averaged diagnostics against time through the stages of a run.
+
+    Every sample stores the time [s], u* [m/s] from the mean wall stress, the resolved
+    turbulent kinetic energy ½⟨u'ᵢu'ᵢ⟩ averaged over the domain (trapezoid in z) [m²/s²], and
+    the profiles U(z), σ_u(z), σ_w(z) [m/s] on the node heights of the grid.
+
+    Parameters
+    ----------
+    z : ndarray
+        Node heights of the grid [m].
+    """
+
+    SERIES = ("time", "u_star", "tke")
+    PROFILES = ("U", "sigma_u", "sigma_w")
+
+    def __init__(self, z: np.ndarray):
+        self.z = np.asarray(z, float)
+        self.rows = {k: [] for k in self.SERIES + self.PROFILES}
+
+    def sample(self, model) -> None:
+        """Add the model's state (collective; call after a step so u* is current)."""
+        d = model.decomp
+        npl = model.grid.nx * model.grid.ny
+
+        def pmean(a):
+            return d.allreduce_sum(a.sum(axis=(1, 2))) / npl
+
+        means = [pmean(c) for c in (model.u, model.v, model.w)]
+        var = [pmean((c - m[:, None, None]) ** 2)
+               for c, m in zip((model.u, model.v, model.w), means)]
+        wz = np.ones_like(self.z)
+        wz[0] = wz[-1] = 0.5
+        tke = 0.5 * float(wz @ (var[0] + var[1] + var[2])) / wz.sum()
+        vals = {"time": model.time, "u_star": model.friction_velocity(), "tke": tke,
+                "U": means[0], "sigma_u": np.sqrt(var[0]), "sigma_w": np.sqrt(var[2])}
+        for k, v in vals.items():
+            self.rows[k].append(np.array(v, float))
+
+    def __len__(self) -> int:
+        return len(self.rows["time"])
+
+    def arrays(self) -> dict:
+        """The samples as arrays (series 1D, profiles ``(n, nz)``)."""
+        out = {k: np.array(v, float) for k, v in self.rows.items()}
+        for k in self.PROFILES:
+            out[k] = out[k].reshape(len(self), self.z.size)
+        return out
+
+    def write(self, path, **attrs) -> Path:
+        """Write ``z`` and the samples to an HDF5 file (rank 0 only)."""
+        with atomic_h5(path) as f:
+            f.attrs["format"] = "les.history"
+            for k, v in attrs.items():
+                if v is not None:
+                    f.attrs[k] = v
+            f.create_dataset("z", data=self.z)
+            for k, v in self.arrays().items():
+                f.create_dataset(k, data=v)
+        return Path(path)
+
+    def load(self, path, until: float) -> None:
+        """Read back a written history, keeping the samples at times <= ``until`` [s]."""
+        with h5py.File(path, "r") as f:
+            t = f["time"][()]
+            keep = t <= until + 1e-9 * max(1.0, abs(until))
+            for k in self.rows:
+                self.rows[k] = list(f[k][()][keep])
+
+
+def read_history(path) -> dict:
+    """A history file as a dict of arrays (``z``, ``time``, ``u_star``, ``tke``, profiles)."""
+    with h5py.File(path, "r") as f:
+        out = {k: f[k][()] for k in f}
+        out.update({f"attr_{k}": v for k, v in f.attrs.items()})
+    return out

@@ -136,9 +136,10 @@ def test_cost_estimate_full_resolution_config():
     from pathlib import Path
     import les
     cfg = load_config(Path(les.__file__).parent / "configs" / "regular_full.toml")
-    est = estimate_cost(cfg, us_per_point_step=10.0)
+    est = estimate_cost(cfg, us_per_point_step=10.0, step_overhead_s=0.0)
     assert est.points == 1024 * 512 * 513
-    assert est.core_hours == pytest.approx(est.points * est.steps * 10.0 / 3.6e9)
+    assert est.core_hours == pytest.approx(
+        sum(s.grid.npoints * s.steps for s in est.stages) * 10.0 / 3.6e9)
 
 
 @pytest.mark.parametrize("case,z0,u_star", [("mild", 1e-4, 0.174), ("regular", 1e-3, 0.235),
