@@ -1,4 +1,5 @@
-"""The ``les`` command: ``les run config.toml``, ``les info config.toml``, ``les validate``.
+"""The ``les`` command: ``les run config.toml``, ``les info config.toml [--json]``,
+``les report config.toml`` (a finished run's validation and spin-up history), ``les validate``.
 
 Run in parallel with ``mpiexec -n 4 les run config.toml`` (needs the ``[mpi]`` extra); a run
 started without an MPI launcher never imports mpi4py.
@@ -89,6 +90,28 @@ def cmd_validate(args) -> int:
     return 0 if ok else 1
 
 
+def cmd_report(args) -> int:
+    from les.config import load_config
+    from les.fieldstats import plot_history, run_report, settling_time
+    cfg = load_config(args.config)
+    folder = cfg.output.directory if args.output is None else args.output
+    text, checks = run_report(folder, paper=args.paper)
+    print(text)
+    from pathlib import Path
+    hist = Path(folder) / "history.h5"
+    if hist.exists():
+        s = settling_time(hist, cfg.run.spinup)
+        print(f"\ntarget grid refined at t = {s.t_refine:.0f} s; stationary (u* within 2 %, "
+              f"sigma_u(z) within 5 % of the sampling-window mean, 50 s windows) from "
+              f"t = {s.t_settled:.0f} s: {s.settling_time:.0f} s after the refinement")
+        for t0, du, ds in zip(s.window_start, s.dev_u_star, s.dev_sigma_u):
+            print(f"  window {t0:7.0f} s: |u*/ref - 1| = {100 * du:5.2f} %, "
+                  f"max |sigma_u/ref - 1| = {100 * ds:5.2f} %")
+    if args.png:
+        print(f"figure: {plot_history(folder, args.png, t_sample=cfg.run.spinup)}")
+    return 0 if all(c.passed for c in checks) else 1
+
+
 def main(argv=None) -> int:
     """Entry point of the ``les`` console script."""
     p = argparse.ArgumentParser(prog="les", description="Neutral ABL large-eddy simulation "
@@ -110,6 +133,14 @@ def main(argv=None) -> int:
                    help="measured µs per point per step (default: the benchmark figure)")
     i.add_argument("--json", action="store_true", help="print the plan as JSON")
     i.set_defaults(func=cmd_info)
+    rp = sub.add_parser("report", help="validation table, 10 m statistics and spin-up "
+                        "settling of a finished run")
+    rp.add_argument("config")
+    rp.add_argument("--output", default=None, help="run folder (default: output.directory)")
+    rp.add_argument("--paper", type=float, nargs=2, default=None, metavar=("U10", "TI"),
+                    help="the seed paper's U10 [m/s] and TI [%%] for the comparison")
+    rp.add_argument("--png", default=None, help="write the stage-history figure here")
+    rp.set_defaults(func=cmd_report)
     v = sub.add_parser("validate", help="small ABL run with the statistical checks")
     v.add_argument("--output", default="les_validate")
     v.add_argument("--quick", action="store_true", help="very short run (smoke test)")
