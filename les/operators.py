@@ -80,6 +80,7 @@ class Operators:
         sizes = [f.shape[0] for f in fields]
         edges = np.concatenate([[0], np.cumsum(sizes)])
         stack = np.concatenate(fields, axis=0) if n > 1 else fields[0]
+        owned = n > 1  # a fresh array: operate in place (no defensive copy of the input)
         nzt = int(edges[-1])
         ys = d.z_to_y(stack)
         # z is split in Y pencils: find which stacked levels are local
@@ -90,13 +91,13 @@ class Operators:
             a, b = max(edges[i], zsl.start), min(edges[i + 1], zsl.stop)
             pieces.append((i, a - lo, b - lo))
         if any(k is not None for k in ykinds):
-            ys = ys.copy() if ys is stack else ys
+            ys = ys.copy() if ys is stack and not owned else ys
             for i, a, b in pieces:
                 if ykinds[i] is not None and b > a:
                     ys[a:b] = self.ay.apply(ys[a:b], ykinds[i], axis=1)
         if any(k is not None for k in xkinds):
             xs = d.y_to_x(ys)
-            xs = xs.copy() if xs is stack else xs
+            xs = xs.copy() if xs is stack and not owned else xs
             for i, a, b in pieces:
                 if xkinds[i] is not None and b > a:
                     xs[a:b] = self.ax.apply(xs[a:b], xkinds[i], axis=2)
