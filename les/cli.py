@@ -91,25 +91,45 @@ def cmd_validate(args) -> int:
 
 
 def cmd_report(args) -> int:
+    from pathlib import Path
     from les.config import load_config
     from les.fieldstats import plot_history, run_report, settling_time
     cfg = load_config(args.config)
-    folder = cfg.output.directory if args.output is None else args.output
-    text, checks = run_report(folder, paper=args.paper)
-    print(text)
-    from pathlib import Path
-    hist = Path(folder) / "history.h5"
-    if hist.exists():
-        s = settling_time(hist, cfg.run.spinup)
-        print(f"\ntarget grid refined at t = {s.t_refine:.0f} s; stationary (u* within 2 %, "
-              f"sigma_u(z) within 5 % of the sampling-window mean, 50 s windows) from "
-              f"t = {s.t_settled:.0f} s: {s.settling_time:.0f} s after the refinement")
-        for t0, du, ds in zip(s.window_start, s.dev_u_star, s.dev_sigma_u):
-            print(f"  window {t0:7.0f} s: |u*/ref - 1| = {100 * du:5.2f} %, "
-                  f"max |sigma_u/ref - 1| = {100 * ds:5.2f} %")
+    folder = Path(cfg.output.directory if args.output is None else args.output)
+    ok = True
+    if list(folder.glob("*_les.h5")):
+        text, checks = run_report(folder, paper=args.paper)
+        print(text)
+        ok = all(c.passed for c in checks)
+    else:
+        print(f"{folder}: no finished field yet; spin-up histories only")
+        ok = False
+    # settling after each refinement: a later stage's reference is its last third, the
+    # target grid's the sampling window
+    ends = [0.0] + [float(sum(s.duration for s in cfg.stages[:i + 1]))
+                    for i in range(len(cfg.stages))]
+    hists = [(f"stage {i + 1}", folder / f"stage{i + 1}" / "history.h5", ends[i], ends[i + 1])
+             for i in range(1, len(cfg.stages))]
+    hists.append(("target", folder / "history.h5", ends[-1], cfg.run.spinup))
+    for name, path, t0, t1 in hists:
+        if not path.exists():
+            continue
+        ref = t1 if name == "target" else t1 - (t1 - t0) / 3
+        try:
+            s = settling_time(path, ref, window=args.window)
+        except ValueError as exc:
+            print(f"\n{name}: {exc}")
+            continue
+        print(f"\n{name}: refined at t = {s.t_refine:.0f} s; reference t >= {ref:.0f} s "
+              f"(u* = {s.u_star_ref:.4f} m/s); stationary (u* within 2 %, sigma_u(z) within "
+              f"5 %, {args.window:g} s windows) from t = {s.t_settled:.0f} s, i.e. "
+              f"{s.settling_time:.0f} s after the refinement")
+        for w0, du, ds in zip(s.window_start, s.dev_u_star, s.dev_sigma_u):
+            print(f"  window {w0:7.0f} s: |u*/ref - 1| = {100 * du:5.2f} %, "
+                  f"max_z |sigma_u/ref - 1| = {100 * ds:5.2f} %")
     if args.png:
         print(f"figure: {plot_history(folder, args.png, t_sample=cfg.run.spinup)}")
-    return 0 if all(c.passed for c in checks) else 1
+    return 0 if ok else 1
 
 
 def main(argv=None) -> int:
@@ -140,6 +160,8 @@ def main(argv=None) -> int:
     rp.add_argument("--paper", type=float, nargs=2, default=None, metavar=("U10", "TI"),
                     help="the seed paper's U10 [m/s] and TI [%%] for the comparison")
     rp.add_argument("--png", default=None, help="write the stage-history figure here")
+    rp.add_argument("--window", type=float, default=50.0,
+                    help="averaging window of the settling test [s] (default 50)")
     rp.set_defaults(func=cmd_report)
     v = sub.add_parser("validate", help="small ABL run with the statistical checks")
     v.add_argument("--output", default="les_validate")
