@@ -99,6 +99,9 @@ class PressureSolver:
     def project(self, u, v, w):
         """Project the velocity onto the discretely divergence-free fields.
 
+        Serial runs take :meth:`_project_spectral` (the same operators, fused in Fourier
+        space); parallel runs compose :meth:`divergence`, :meth:`solve` and :meth:`gradient`.
+
         Returns
         -------
         u, v, w : ndarray
@@ -106,6 +109,57 @@ class PressureSolver:
         phi : ndarray
             The potential whose gradient was removed (pressure × time step) [m²/s].
         """
+        if self.ops.decomp.serial:
+            return self._project_spectral(u, v, w)
         phi = self.solve(self.divergence(u, v, w))
         gx, gy, gz = self.gradient(phi)
+        return u - gx, v - gy, w - gz, phi
+
+    def _xy_symbols(self, xkind: str, ykind: str) -> np.ndarray:
+        """Symbol of an x operator times a y operator on the rfft2 layout (ny, nx//2 + 1)."""
+        o = self.ops
+        sx = o.ax.symbols[xkind]
+        sy = o.ay.symbols[ykind]
+        ny = o.grid.ny
+        # the y symbol on all fftfreq wavenumbers: a real operator has S(−ω) = conj S(ω)
+        full = np.concatenate([sy, np.conj(sy[1:(ny + 1) // 2][::-1])])
+        return full[:, None] * sx[None, :]
+
+    def _project_spectral(self, u, v, w):
+        """Serial projection with the x–y operators applied in one 2D Fourier space.
+
+        The divergence is assembled from the rfft2 of the three z-interpolated / z-derived
+        components without transforming it back, solved, and the gradient is formed from the
+        potential's spectrum (z operators commute with the x–y transforms), so the projection
+        takes 3 forward and 4 inverse 2D transforms instead of the 7 forward and inverse
+        pairs per field of the general path. Same discrete operators, equal to round-off.
+        """
+        o = self.ops
+        g = o.grid
+        if not hasattr(self, "_sym2"):
+            self._sym2 = {k: self._xy_symbols(*k) for k in
+                          (("d1_nc", "i_nc"), ("i_nc", "d1_nc"), ("i_nc", "i_nc"),
+                           ("d1_cn", "i_cn"), ("i_cn", "d1_cn"), ("i_cn", "i_cn"))}
+        S = self._sym2
+        uc = o.zop("i_nc", u, 1)
+        vc = o.zop("i_nc", v, 1)
+        wc = o.zop("d1_nc", w, -1)
+        div = sfft.rfft2(uc, axes=(1, 2)) * S["d1_nc", "i_nc"]
+        div += sfft.rfft2(vc, axes=(1, 2)) * S["i_nc", "d1_nc"]
+        div += sfft.rfft2(wc, axes=(1, 2)) * S["i_nc", "i_nc"]
+        a = sfft.dct(div, type=2, axis=0)
+        a *= self.inv_neg_lam
+        phat = sfft.idct(a, type=2, axis=0)
+
+        def zop_complex(kind, c):
+            r = o.zop(kind, np.ascontiguousarray(c).view(np.float64), 1)
+            return r.view(np.complex128)
+
+        pz = zop_complex("i_cn", phat)
+        dpz = zop_complex("d1_cn", phat)
+        shape = (g.ny, g.nx)
+        gx = sfft.irfft2(pz * S["d1_cn", "i_cn"], s=shape, axes=(1, 2))
+        gy = sfft.irfft2(pz * S["i_cn", "d1_cn"], s=shape, axes=(1, 2))
+        gz = sfft.irfft2(dpz * S["i_cn", "i_cn"], s=shape, axes=(1, 2))
+        phi = sfft.irfft2(phat, s=shape, axes=(1, 2))
         return u - gx, v - gy, w - gz, phi

@@ -133,3 +133,20 @@ def test_skew_symmetric_energy_conservation_taylor_green():
         m.step(0.05)
     assert abs(m.kinetic_energy() - e0) / e0 < 1e-6
     assert m.max_divergence() < 1e-10
+
+
+def test_fused_serial_projection_equals_the_pencil_path():
+    """The serial projection (x–y operators fused in one 2D Fourier space) is the same discrete
+    operator as divergence → solve → gradient of the pencil path: equal to round-off
+    (1e-13 m/s on unit random fields), divergence-free to 1e-12 (derivation: both are
+    I − G (DG)⁻¹ D with the same symbols)."""
+    g = Grid(800.0, 400.0, 400.0, 32, 16, 17)
+    ps = LES(g, u_star=0.235, z0=1e-3).poisson
+    u, v, w = _random_velocity(g, 9, 1.0)
+    fused = ps.project(u, v, w)
+    phi = ps.solve(ps.divergence(u, v, w))
+    pencil = (u, v, w) - np.stack(ps.gradient(phi))
+    for a, b in zip(fused[:3], pencil):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(fused[3], phi, rtol=0, atol=1e-12)
+    assert np.abs(ps.divergence(*fused[:3])).max() <= 1e-12
