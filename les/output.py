@@ -44,6 +44,10 @@ class atomic_h5:
     def __exit__(self, exc_type, exc, tb):
         self.f.close()
         if exc_type is None:
+            # mkstemp creates 0600; give the file the mode an ordinary open would (0666 & ~umask)
+            mask = os.umask(0)
+            os.umask(mask)
+            os.chmod(self.tmp, 0o666 & ~mask)
             os.replace(self.tmp, self.path)
         elif os.path.exists(self.tmp):
             os.remove(self.tmp)

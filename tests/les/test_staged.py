@@ -116,6 +116,10 @@ def test_staged_run_restarts_across_stages_bit_identical(tmp_path):
         if res.completed:
             break
     assert res.completed and res.steps == full.steps
+    import os
+    mask = os.umask(0)
+    os.umask(mask)
+    assert (full.stats_path.stat().st_mode & 0o777) == 0o666 & ~mask  # issue 16: not 0600
     with h5py.File(full.field_path) as fa, h5py.File(res.field_path) as fb:
         np.testing.assert_allclose(fa["t"][:], [0, 2, 4])
         assert fa.attrs["time_offset"] == 30.0 and fa.attrs["stages"] == "2x:20s"
