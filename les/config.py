@@ -15,8 +15,9 @@ except the case and the grid::
                 coarsest first; the rest of run.spinup adapts on the target grid
 
 A staged plan is refused before running when a stage's coarsening does not divide the target
-grid, when z0 is not below the first pressure level Δz/2 of a stage's grid, or when the
-stages take the whole spin-up (nothing left to adapt on the target grid).
+grid or leaves too small a grid, when the stages are not coarse-to-fine, or when they take
+the whole spin-up (nothing left to adapt on the target grid). z0 must lie below the target
+grid's first level Δz/2, hence below every coarser stage's.
 
 Unknown tables or keys and out-of-range values raise ``ValueError`` naming them.
 """
@@ -155,11 +156,9 @@ class Config:
         if any(a <= b for a, b in zip(factors, factors[1:])):
             raise ValueError(f"stages must go from coarse to fine (strictly decreasing "
                              f"coarsen), got coarsen = {factors}")
-        for i, g in enumerate(self.stage_grids()):
-            if not self.case.z0 < g.dz / 2:
-                raise ValueError(f"case.z0 = {self.case.z0} m is not below the first level "
-                                 f"dz/2 = {g.dz / 2:.4g} m of stage {i + 1} (coarsen = "
-                                 f"{factors[i]}, {g.nx} x {g.ny} x {g.nz})")
+        # every stage grid must exist (divisibility, size); its first level Δz/2 is above
+        # the target's, so the target's z0 check above is the stricter one
+        self.stage_grids()
         coarse_time = sum(s.duration for s in self.stages)
         if self.stages and not self.run.spinup > coarse_time:
             raise ValueError(f"run.spinup = {self.run.spinup} s is not longer than the "
