@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["thomas_inplace", "banded_matvec"]
+__all__ = ["thomas_inplace", "banded_matvec", "smagorinsky_kernel"]
 
 
 @njit(cache=True)
@@ -93,3 +93,39 @@ def factor_tridiagonal(lower: np.ndarray, diag: np.ndarray, upper: np.ndarray):
         if k < n - 1:
             cp[k] = upper[k] / m
     return np.ascontiguousarray(lower, dtype=float), inv_pivot, cp
+
+
+@njit(cache=True)
+def smagorinsky_kernel(ux, uy, uz, vx, vy, vz, wx, wy, wz, cs_delta_sq, tau):
+    """Smagorinsky stresses τ_ij = −2 (C_s Δ)² |S| S_ij in one pass (no temporaries).
+
+    Parameters
+    ----------
+    ux … wz : ndarray, shape (nz, ny, nx)
+        Velocity gradients ∂u_i/∂x_j [1/s] (any strides).
+    cs_delta_sq : ndarray, shape (nz,)
+        ``(C_s Δ)²`` per level [m²].
+    tau : ndarray, shape (6, nz, ny, nx)
+        Output τ_11, τ_12, τ_13, τ_22, τ_23, τ_33 [m²/s²];
+        |S| = √(2 S_ij S_ij), S_ij = ½(∂_j u_i + ∂_i u_j).
+    """
+    nz, ny, nx = ux.shape
+    for k in range(nz):
+        c = cs_delta_sq[k]
+        for j in range(ny):
+            for i in range(nx):
+                s11 = ux[k, j, i]
+                s22 = vy[k, j, i]
+                s33 = wz[k, j, i]
+                s12 = 0.5 * (uy[k, j, i] + vx[k, j, i])
+                s13 = 0.5 * (uz[k, j, i] + wx[k, j, i])
+                s23 = 0.5 * (vz[k, j, i] + wy[k, j, i])
+                mag2 = s11 * s11 + s22 * s22 + s33 * s33 + 2.0 * (s12 * s12 + s13 * s13
+                                                                  + s23 * s23)
+                f = -2.0 * c * np.sqrt(2.0 * mag2)
+                tau[0, k, j, i] = f * s11
+                tau[1, k, j, i] = f * s12
+                tau[2, k, j, i] = f * s13
+                tau[3, k, j, i] = f * s22
+                tau[4, k, j, i] = f * s23
+                tau[5, k, j, i] = f * s33

@@ -26,7 +26,8 @@ from les.grid import Grid
 from les.operators import Operators
 from les.parallel import Decomposition
 from les.poisson import PressureSolver
-from les.sgs import KAPPA, mason_thomson_cs, smagorinsky_stress
+from les._kernels import smagorinsky_kernel
+from les.sgs import KAPPA, mason_thomson_cs
 from les.timestepping import cfl_timestep, rk3_step
 from les.wall import wall_coefficient, wall_stress
 
@@ -107,6 +108,8 @@ class LES:
         self.test_filter = SpectralTestFilter(grid.nx, grid.ny, test_filter_ratio)
         cs = mason_thomson_cs(grid.z, grid.delta, z0)
         self.cs_delta_sq = ((cs * grid.delta) ** 2)[:, None, None]
+        self._cs_delta_sq_1d = np.ascontiguousarray(self.cs_delta_sq[:, 0, 0])
+        self._tau_buffer = None  # Smagorinsky stresses of the last right-hand side
         self.F = self.u_star ** 2 / grid.lz if self.forcing else 0.0
         # conservation defect of the one-sided stress derivative: with trapezoid weights W,
         # W·D τ = τ(H) − τ(0) + c·τ, where c ⊥ {1, z, z²}; removing c·τ/W_0 at the wall node
@@ -227,7 +230,12 @@ class LES:
         fy = [0.5 * u * v, 0.5 * v * v, 0.5 * vw]
         fzw = 0.5 * w * w
         if self.sgs:
-            tau = smagorinsky_stress([[ux, uy, uz], [vx, vy, vz], [wx, wy, wz]], self.cs_delta_sq)
+            tau = self._tau_buffer
+            if tau is None or tau.shape[1:] != u.shape:
+                tau = self._tau_buffer = np.empty((6,) + u.shape)
+            smagorinsky_kernel(ux, uy, uz, vx, vy, vz, wx, wy, wz, self._cs_delta_sq_1d, tau)
+            tau = {(0, 0): tau[0], (0, 1): tau[1], (0, 2): tau[2], (1, 1): tau[3],
+                   (1, 2): tau[4], (2, 2): tau[5]}
             fx[0] += tau[0, 0]
             fx[1] += tau[0, 1]
             fx[2] += tau[0, 2]

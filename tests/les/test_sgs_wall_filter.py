@@ -109,3 +109,19 @@ def test_filter_properties(alpha_f):
     assert out[0] == 0.0 and out[-1] == 0.0
     with pytest.raises(ValueError, match="alpha_f"):
         filter_coefficients(0.6)
+
+
+def test_smagorinsky_kernel_equals_the_numpy_reference():
+    """The fused numba kernel the solver calls gives the NumPy reference's stresses exactly
+    (same operations in the same order) on random gradients, non-contiguous inputs included."""
+    from les._kernels import smagorinsky_kernel
+    rng = np.random.default_rng(4)
+    sh = (9, 8, 16)
+    g = [[rng.standard_normal(sh) for _ in range(3)] for _ in range(3)]
+    g[0][2] = np.stack([g[0][2], g[0][2]], axis=1)[:, 0]  # a strided view, as uz in rhs
+    cs = rng.random(9)
+    tau = np.empty((6,) + sh)
+    smagorinsky_kernel(*[g[i][j] for i in range(3) for j in range(3)], cs, tau)
+    ref = smagorinsky_stress(g, cs[:, None, None])
+    for n, key in enumerate([(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)]):
+        np.testing.assert_array_equal(tau[n], ref[key])
