@@ -115,14 +115,16 @@ def cmd_report(args) -> int:
         if not path.exists():
             continue
         ref = t1 if name == "target" else t1 - (t1 - t0) / 3
+        zb = (0.02, cfg.output.z_max / cfg.grid.lz)  # the written sub-volume above 0.02 H
         try:
-            s = settling_time(path, ref, window=args.window)
+            s = settling_time(path, ref, window=args.window, z_band=zb)
         except ValueError as exc:
             print(f"\n{name}: {exc}")
             continue
         print(f"\n{name}: refined at t = {s.t_refine:.0f} s; reference t >= {ref:.0f} s "
               f"(u* = {s.u_star_ref:.4f} m/s); stationary (u* within 2 %, sigma_u(z) within "
-              f"5 %, {args.window:g} s windows) from t = {s.t_settled:.0f} s, i.e. "
+              f"5 % for {zb[0] * cfg.grid.lz:.0f} <= z <= {zb[1] * cfg.grid.lz:.0f} m, "
+              f"{args.window:g} s windows) from t = {s.t_settled:.0f} s, i.e. "
               f"{s.settling_time:.0f} s after the refinement")
         for w0, du, ds in zip(s.window_start, s.dev_u_star, s.dev_sigma_u):
             print(f"  window {w0:7.0f} s: |u*/ref - 1| = {100 * du:5.2f} %, "
