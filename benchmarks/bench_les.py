@@ -44,7 +44,7 @@ def cpu_name() -> str:
 
 
 def bench(shape, steps: int, repeats: int, comm=None) -> tuple[float, float]:
-    """(wall, CPU) µs per point per step of an (nx, ny, nz) grid over 1000 × 500·ny/nx·2 × 500 m."""
+    """(wall, CPU) µs per point per step of an (nx, ny, nz) grid, 1000 × 1000·ny/nx × 500 m."""
     from les.grid import Grid
     from les.solver import LES
     nx, ny, nz = shape

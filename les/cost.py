@@ -6,7 +6,8 @@ top of the domain plus three u* of fluctuation in every direction,
     Δt ≈ CFL / [ (U(H) + 3u*)/Δx + 3u*/Δy + 3u*/Δz ],   U(H) = (u*/κ) ln(H/z0),
 
 (in the sampling window the step is clipped to hit every output time: ``ceil(interval/Δt)``
-steps per output interval), and the CPU time of a step as ``points × µs per point per step + a fixed overhead per step``
+steps per output interval), and the CPU time of a step as
+``points × µs per point per step + a fixed overhead per step``
 (Python dispatch, small FFTs; it dominates on the coarsest spin-up grids). Both figures are
 the serial speed measured by ``benchmarks/bench_les.py`` on the development machine
 (:data:`US_PER_POINT_STEP`, :data:`STEP_OVERHEAD_S`).

@@ -277,7 +277,8 @@ class History:
     """Plane-averaged diagnostics against time through the stages of a run.
 
     Every sample stores the time [s], u* [m/s] from the mean wall stress, the resolved
-    turbulent kinetic energy ½⟨u'ᵢu'ᵢ⟩ averaged over the domain (trapezoid in z) [m²/s²], and
+    turbulent kinetic energy ½⟨u'ᵢu'ᵢ⟩ averaged over the domain (trapezoid in z) [m²/s²],
+    and
     the profiles U(z), σ_u(z), σ_w(z) [m/s] on the node heights of the grid.
 
     Parameters

@@ -147,7 +147,8 @@ def test_restart_without_checkpoint_is_refused(tmp_path):
 def test_info_json_lists_the_plan(tmp_path, capsys):
     """`les info --json` gives grid, stages, steps per stage (ceil(duration/Δt); in the sampling
     window ceil(interval/Δt) per output interval), core_hours = Σ steps·(points·µs + overhead)
-    and the output size 3·4·snapshots·levels·ny·nx bytes; `les info` prints the same for people."""
+    and the output size 3·4·snapshots·levels·ny·nx bytes; `les info` prints the same for
+    people."""
     toml = tmp_path / "c.toml"
     toml.write_text(
         "[case]\nname='regular'\nu_star=0.235\nz0=1e-3\n"
