@@ -278,8 +278,8 @@ class History:
 
     Every sample stores the time [s], u* [m/s] from the mean wall stress, the resolved
     turbulent kinetic energy ½⟨u'ᵢu'ᵢ⟩ averaged over the domain (trapezoid in z) [m²/s²],
-    and
-    the profiles U(z), σ_u(z), σ_w(z) [m/s] on the node heights of the grid.
+    and the profiles U(z), σ_u(z), σ_w(z) [m/s] on the node heights of the grid. u* is the
+    one of the last right-hand side (the last RK3 substep of the step).
 
     Parameters
     ----------
