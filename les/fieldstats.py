@@ -145,6 +145,10 @@ def settling_time(history_path, t_ref_start: float, window: float = 50.0,
     ref = t >= t_ref_start - 1e-9
     if ref.sum() < 2:
         raise ValueError(f"fewer than 2 history samples after t_ref_start = {t_ref_start} s")
+    gap = float(np.diff(t).max()) if t.size > 1 else 0.0
+    if not window >= gap:
+        raise ValueError(f"window = {window} s must be at least the history's largest sample "
+                         f"spacing, {gap:.3g} s")
     H = z[-1]
     zsel = (z >= z_band[0] * H) & (z <= z_band[1] * H)
     us_ref = float(us[ref].mean())

@@ -64,3 +64,5 @@ def test_settling_time_finds_the_first_stationary_window(tmp_path):
     h.write(tmp_path / "h.h5")
     s = settling_time(tmp_path / "h.h5", t_ref_start=300.0, window=20.0, tol_sigma=1.0)
     assert s.t_refine == 100.0 and s.t_settled == 140.0 and s.settling_time == 40.0
+    with pytest.raises(ValueError, match="window = 0.5 s must be at least"):
+        settling_time(tmp_path / "h.h5", t_ref_start=300.0, window=0.5)

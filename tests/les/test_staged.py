@@ -191,3 +191,26 @@ def test_laptop_plans_meet_the_cost_target(case):
     assert field_path(case, root="/r").as_posix() == f"/r/les_fields/{case}_laptop/{case}_les.h5"
     with pytest.raises(ValueError, match="unknown LES case 'gusty'"):
         field_path("gusty")
+
+
+def test_cli_run_and_report_of_a_staged_plan(tmp_path, capsys):
+    """`les run` executes a two-grid plan; `les report` prints the validation table, the 10 m
+    statistics, the settling after the refinement and writes the history figure. The run is
+    far too short to be turbulent, so the statistical checks fail: exit status 1."""
+    toml = tmp_path / "c.toml"
+    toml.write_text(
+        "[case]\nname='severe'\nu_star=0.274\nz0=1e-2\n"
+        "[domain]\nlx=800.0\nly=400.0\nlz=400.0\nnx=32\nny=16\nnz=17\n"
+        "[run]\nspinup=24.0\nduration=4.0\nprogress_every=1000\n"
+        f"[output]\ndirectory='{tmp_path / 'o'}'\ninterval=2.0\nz_max=60.0\n"
+        "stats_interval=2.0\nhistory_interval=2.0\n"
+        "[[stages]]\ncoarsen=2\nduration=16.0\n")
+    assert main(["run", str(toml), "--quiet"]) == 0
+    capsys.readouterr()
+    png = tmp_path / "h.png"
+    assert main(["report", str(toml), "--paper", "4.74", "12.73", "--png", str(png),
+                 "--window", "4"]) == 1
+    out = capsys.readouterr().out
+    assert "| wall stress / u*^2 |" in out and "| U10 [m/s] |" in out and "| 4.74 |" in out
+    assert "target: refined at t = 16 s" in out
+    assert png.stat().st_size > 1000
