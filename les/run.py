@@ -153,6 +153,7 @@ class Run:
 
     def _refine_from(self, model: LES, checkpoint: Path, coarse: Grid) -> None:
         """Set ``model`` to the state of a coarser stage's checkpoint, refined and projected."""
+        self.decomp.bcast(None)  # rank 0 has closed the checkpoint before any rank reads it
         _, ys, xs = model.decomp.slices("z")
         with h5py.File(checkpoint, "r") as f:
             comps = [refine_component(f[c][()], coarse, model.grid, PARITY[c], ys, xs)

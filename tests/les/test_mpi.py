@@ -61,9 +61,10 @@ def test_ranks_agree_with_serial(tmp_path, dims):
 
 
 def test_cli_run_on_two_ranks_writes_the_serial_file(tmp_path):
-    """`mpiexec -n 2 les run cfg.toml` (plane-by-plane gather to rank 0, checkpoint by rank 0)
-    writes a wind-field file identical to the serial run's, and a 2-rank restart from a
-    2-rank checkpoint gives the same file again."""
+    """`mpiexec -n 2 les run cfg.toml` of a two-grid plan (coarse stage 8 × 8 × 9 refined onto
+    16 × 16 × 17; plane-by-plane gather to rank 0, checkpoint by rank 0, every rank refining
+    its own pencil) writes a wind-field file identical to the serial run's, and a 2-rank run
+    stopped inside the coarse stage and restarted gives the same file again."""
     pytest.importorskip("mpi4py")
     mpiexec = shutil.which("mpiexec")
     if mpiexec is None:
@@ -73,15 +74,16 @@ def test_cli_run_on_two_ranks_writes_the_serial_file(tmp_path):
     toml = tmp_path / "c.toml"
     toml.write_text(
         "[case]\nname='severe'\nu_star=0.274\nz0=1e-2\n"
-        "[domain]\nlx=400.0\nly=200.0\nlz=200.0\nnx=16\nny=8\nnz=9\n"
-        "[run]\nspinup=2.0\nduration=4.0\ncheckpoint_every=3\n"
-        "[output]\ninterval=1.0\nz_max=60.0\nstats_interval=2.0\n")
+        "[domain]\nlx=400.0\nly=400.0\nlz=400.0\nnx=16\nny=16\nnz=17\n"
+        "[run]\nspinup=5.0\nduration=4.0\ncheckpoint_every=3\n"
+        "[output]\ninterval=1.0\nz_max=60.0\nstats_interval=2.0\n"
+        "[[stages]]\ncoarsen=2\nduration=3.0\n")
     env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[2]) + os.pathsep
                + os.environ.get("PYTHONPATH", ""))
     assert main(["run", str(toml), "--quiet", "--output", str(tmp_path / "serial")]) == 0
     cmd = [mpiexec, "-n", "2", sys.executable, "-m", "les.cli", "run", str(toml), "--quiet"]
     subprocess.run(cmd + ["--output", str(tmp_path / "mpi")], check=True, timeout=300, env=env)
-    subprocess.run(cmd + ["--output", str(tmp_path / "mpi2"), "--stop-after-steps", "2"],
+    subprocess.run(cmd + ["--output", str(tmp_path / "mpi2"), "--stop-after-steps", "1"],
                    check=True, timeout=300, env=env)
     subprocess.run(cmd + ["--output", str(tmp_path / "mpi2"), "--restart"], check=True,
                    timeout=300, env=env)
