@@ -61,7 +61,7 @@ def test_coarse_grid_and_bad_factors():
 
 @pytest.mark.parametrize("parity", [1, -1])
 def test_refinement_is_spectral_in_xy_and_sixth_order_in_z(parity):
-    """docs/verification.md item 22: zero-padding is exact for a band-limited periodic field,
+    """docs/verification.md item 30: zero-padding is exact for a band-limited periodic field,
     coarse nodes are kept, and the z mid-point interpolation (Lele 1992, 6th order) loses
     error by 2^6 = 64 per halving of Δz (here 52–70 on 8 → 16 coarse cells)."""
     errs = []
