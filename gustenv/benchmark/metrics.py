@@ -83,11 +83,12 @@ def _rms(x) -> float:
 def episode_metrics(h: EpisodeHistory) -> dict:
     """The :data:`METRICS` of one episode (``terminated`` is 1.0 or 0.0)."""
     dt = np.diff(h.t)
-    if np.any(dt <= 0):
-        raise ValueError("EpisodeHistory.t must increase strictly")
+    if np.any(dt < 0) or not np.any(dt > 0):
+        raise ValueError("EpisodeHistory.t must not decrease and must advance")
     ch = list(h.channels)
     deg = np.rad2deg(h.actuators)
-    rate = np.diff(deg, axis=0) / dt[:, None]
+    moved = dt > 0        # a step that fails in its first physics step does not advance t
+    rate = np.diff(deg, axis=0)[moved] / dt[moved, None]
     ail = [ch.index(c) for c in ("aileron_left", "aileron_right") if c in ch]
     elev = [ch.index("elevator")] if "elevator" in ch else []
     out = {"oop_rms": _rms(h.loads[:, :, 1]), "oop_peak": float(np.abs(h.loads[:, :, 1]).max()),

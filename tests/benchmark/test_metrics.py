@@ -64,10 +64,16 @@ def test_summary_interval_and_change():
 
 
 def test_bad_histories_are_refused():
-    """Wrong shapes and non-increasing times are ValueErrors naming the field."""
+    """Wrong shapes and decreasing times are ValueErrors naming the field; a last step that
+    failed before time advanced (a repeated final t) is kept, its rate left out."""
     h = _history()
     with pytest.raises(ValueError, match="loads"):
         EpisodeHistory(h.t, h.loads[:, 0], h.altitude_error, h.heading_error, h.actuators, CH)
-    with pytest.raises(ValueError, match="increase"):
+    with pytest.raises(ValueError, match="decrease"):
         episode_metrics(EpisodeHistory(h.t[::-1], h.loads, h.altitude_error, h.heading_error,
                                        h.actuators, CH))
+    t = h.t.copy()
+    t[-1] = t[-2]
+    m = episode_metrics(EpisodeHistory(t, h.loads, h.altitude_error, h.heading_error,
+                                       h.actuators, CH, "solver_nonconvergence"))
+    assert np.isfinite(m["aileron_rate_rms_deg_s"]) and m["terminated"] == 1.0
