@@ -8,7 +8,10 @@ from __future__ import annotations
 
 from typing import Sequence
 
-__all__ = ["GustenvError", "FieldBoundsError", "FieldFormatError", "ConvergenceError"]
+import numpy as np
+
+__all__ = ["GustenvError", "FieldBoundsError", "FieldFormatError", "ConvergenceError",
+           "TrimError", "ModelOrderError", "UnstableModelError"]
 
 
 class GustenvError(Exception):
@@ -50,3 +53,57 @@ class ConvergenceError(GustenvError, RuntimeError):
             f"{solver} did not converge{where} after {self.iterations} iterations{tol}; "
             f"last residuals: [{hist}]"
         )
+
+
+class TrimError(GustenvError, ValueError):
+    """A trim handed to a linearisation did not converge: its residual exceeds the tolerance.
+
+    Attributes
+    ----------
+    residual : (3,)
+        Fx [N], Fz [N], My [N m] left on the trimmed aircraft.
+    tolerance : float
+    """
+
+    def __init__(self, residual, tolerance: float):
+        self.residual = np.asarray(residual, dtype=float)
+        self.tolerance = float(tolerance)
+        worst = float(np.abs(self.residual).max())
+        super().__init__(
+            f"the trim did not converge: residual (Fx, Fz, My) = "
+            f"{np.array2string(self.residual, precision=4)} [N, N, N m], max {worst:.3g} > "
+            f"tolerance {self.tolerance:.3g} ({worst / self.tolerance:.3g} x)")
+
+
+class ModelOrderError(GustenvError, ValueError):
+    """A reduced order larger than the full model (or < 1) was asked for."""
+
+    def __init__(self, order, full_order: int):
+        self.order, self.full_order = order, int(full_order)
+        super().__init__(
+            f"reduced order {order} is outside 1..{full_order} (the full model's order: the "
+            f"rank of its Hankel matrix); it exceeds it by {order - full_order}"
+            if isinstance(order, int) and order > full_order else
+            f"reduced order {order!r} must be an integer in 1..{full_order}")
+
+
+class UnstableModelError(GustenvError, RuntimeError):
+    """A reduced model has discrete-time eigenvalues outside the unit circle.
+
+    Attributes
+    ----------
+    eigenvalues : complex array
+        The offending eigenvalues z (|z| > 1 + tolerance).
+    tolerance : float
+    """
+
+    def __init__(self, eigenvalues, tolerance: float, dt: float):
+        self.eigenvalues = np.asarray(eigenvalues)
+        self.tolerance = float(tolerance)
+        worst = self.eigenvalues[np.argmax(np.abs(self.eigenvalues))]
+        growth = np.log(np.abs(worst)) / dt
+        super().__init__(
+            f"the reduced model is unstable: {self.eigenvalues.size} eigenvalue(s) with |z| > "
+            f"1 + {self.tolerance:.1e}; worst z = {worst:.6f} (|z| = {abs(worst):.6f}, exceeds 1 "
+            f"by {abs(worst) - 1:.3e}: growth rate {growth:.4g} 1/s, doubling in "
+            f"{np.log(2) / growth:.3g} s)")

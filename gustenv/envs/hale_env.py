@@ -199,6 +199,7 @@ class HALEEnv(gym.Env):
     | max_fsi, fsi_tol | 40, 1e-4 | FSI iterations and tolerance per physics step |
     | cache_dir | None | disk cache folder of trims and Kaimal boxes (None: ``$GUSTENV_CACHE_DIR`` or ~/.cache/gustenv; False: memory only) |
     | render_mode | None | None or "rgb_array" |
+    | fidelity | "nonlinear" | "linear": the same task on the linear model (:mod:`gustenv.envs.linear_env`) |
 
     ## Version History
 
@@ -206,6 +207,16 @@ class HALEEnv(gym.Env):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 40}
+
+    def __new__(cls, *args, fidelity: str = "nonlinear", **kwargs):
+        # fidelity="linear" builds the same task on the linear model (gustenv.envs.linear_env)
+        if fidelity not in ("nonlinear", "linear"):
+            raise ValueError(f"fidelity must be 'nonlinear' or 'linear'; got {fidelity!r}")
+        if fidelity == "linear" and cls is HALEEnv:
+            from gustenv.envs.linear_env import LinearHALEEnv
+
+            cls = LinearHALEEnv
+        return super().__new__(cls)
 
     def __init__(self, turbulence="vonkarman", case: str = "regular", aircraft="flexible", *,
                  duration: float = 120.0, dt: float = 0.025, control_dt: float | None = None,
@@ -221,8 +232,10 @@ class HALEEnv(gym.Env):
                  actuator_time_constant: float = 0.05, les_field=None,
                  turbulence_options: dict | None = None, turbulence_pool: int | None = 16,
                  wake_panels: int = 20, max_fsi: int = 40, fsi_tol: float = 1e-4,
-                 cache_dir=None, render_mode: str | None = None):
+                 cache_dir=None, render_mode: str | None = None, fidelity: str = "nonlinear"):
         super().__init__()
+        if fidelity != "nonlinear" and type(self) is HALEEnv:
+            raise ValueError(f"HALEEnv is the fidelity='nonlinear' env; got {fidelity!r}")
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or one of "
                              f"{self.metadata['render_modes']}; got {render_mode!r}")

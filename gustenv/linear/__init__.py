@@ -1,0 +1,17 @@
+"""Linearised aeroelastic flight models about trim: reduced discrete-time state-space systems.
+
+>>> from gustenv.linear import linearise
+>>> lin = linearise("flexible")            # cached on disk after the first build
+>>> lin.eigen()[:3]                        # modes: frequency, damping, name
+>>> y = lin.step({"elevator": 0.01}, gust=[0.0, 0.0, 0.5])
+"""
+
+from gustenv.linear.build import linear_key, linearise
+from gustenv.linear.channels import CONTROL_INPUTS, GUST_INPUTS, INPUTS, KINEMATIC, OUTPUTS
+from gustenv.linear.identification import ImpulseGust, MarkovParameters, impulse_responses
+from gustenv.linear.model import LinearModel, Mode
+from gustenv.linear.realisation import Realisation, era, order_for_bound
+
+__all__ = ["linearise", "linear_key", "LinearModel", "Mode", "era", "Realisation",
+           "order_for_bound", "impulse_responses", "ImpulseGust", "MarkovParameters",
+           "INPUTS", "CONTROL_INPUTS", "GUST_INPUTS", "OUTPUTS", "KINEMATIC"]

@@ -1,0 +1,187 @@
+"""``linearise``: the linear flight model of an aircraft about its level-flight trim, cached on
+disk.
+
+Route (measured against the alternatives in ``docs/linear.md``): the Markov parameters of the
+nonlinear coupled discrete-time map about the trim, by central differences of pulse
+responses (:mod:`gustenv.linear.identification`), realised and reduced in one balanced step
+by ERA with the order set by the Hankel-singular-value bound
+(:mod:`gustenv.linear.realisation`), then closed with the exact kinematic integrators.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import logging
+import time
+from pathlib import Path
+
+import numpy as np
+
+from gustenv.errors import TrimError
+from gustenv.linear.channels import INPUTS, OUTPUTS
+from gustenv.linear.identification import DEFAULT_AMPLITUDES, impulse_responses
+from gustenv.linear.model import LinearModel, augment_kinematics
+from gustenv.linear.realisation import era
+
+__all__ = ["linearise", "linear_key", "DEFAULT_FSI_TOL", "TRIM_TOL"]
+
+log = logging.getLogger(__name__)
+
+#: FSI tolerance of the identification flights (the env's is 1e-4): the pulse responses are
+#: differences of two flights, so the coupling error must stay well below them.
+DEFAULT_FSI_TOL = 1e-6
+
+#: Largest trim residual (force [N] / moment [N m]) accepted as a trim.
+TRIM_TOL = 1e-3
+
+_DIGESTS: dict = {}
+
+
+def _digest(names) -> bytes:
+    """SHA-256 of the named modules of this package (all of them for ``None``)."""
+    key = None if names is None else tuple(names)
+    if key not in _DIGESTS:
+        h = hashlib.sha256()
+        folder = Path(__file__).resolve().parent
+        files = sorted(folder.glob("*.py")) if names is None else [folder / n for n in names]
+        for f in files:
+            h.update(f.name.encode())
+            h.update(f.read_bytes())
+        _DIGESTS[key] = h.digest()
+    return _DIGESTS[key]
+
+
+def linear_key(trim_key: str, settings: dict, modules=None) -> str:
+    """SHA-256 of everything a linear model depends on: the trim's key (aircraft data, flight
+    condition, dt, wake panels, solver sources), the identification and reduction settings and
+    the source of this package's ``modules`` (default all; the stored pulse responses depend
+    on ``identification.py`` and ``channels.py`` only)."""
+    h = hashlib.sha256(trim_key.encode())
+    h.update(repr(sorted(settings.items())).encode())
+    h.update(_digest(modules))
+    return h.hexdigest()
+
+
+def _make_sim(cm, tr, dt, wake_panels, fsi_tol, wind):
+    """A trimmed simulation in still air plus ``wind`` for the pulse flights."""
+    from gustenv.sim import Simulation
+
+    return Simulation(cm, wind, dt=dt, airspeed=tr.airspeed, rho=tr.rho, gravity=tr.gravity,
+                      wake_panels=wake_panels, trim_result=tr, fsi_tol=fsi_tol,
+                      rate_limits=False)
+
+
+def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
+              rho: float = 1.225, gravity: float = 9.81, wake_panels: int = 20,
+              duration: float = 30.0, order: int | None = None, rtol: float = 1e-3,
+              inputs=INPUTS, amplitudes: dict | None = None,
+              fsi_tol: float = DEFAULT_FSI_TOL, trim_result=None, trim_tol: float = TRIM_TOL,
+              check_stable: bool = True, cache_dir=None, progress=None,
+              workers: int = 1) -> LinearModel:
+    """The linear aeroelastic flight model of ``model`` about its level-flight trim.
+
+    Parameters
+    ----------
+    model : str, Aircraft or CoupledModel
+        HALE preset name (``"flexible"``, ``"stiff"``, ``"sharpy"``) or model.
+    airspeed, dt, rho, gravity, wake_panels
+        Flight condition and discretisation [m/s, s, kg/m^3, m/s^2, rows] (as the env's).
+    duration : float
+        Length of every pulse response [s]; it bounds the slowest dynamics identified.
+    order : int, optional
+        Balanced states kept; default the smallest meeting ``rtol``.
+    rtol : float
+        Relative Hankel-singular-value error bound for the automatic order.
+    inputs : sequence of str
+        Input channels (:data:`~gustenv.linear.channels.INPUTS`).
+    amplitudes : dict, optional
+        Pulse amplitudes overriding :data:`~gustenv.linear.identification.DEFAULT_AMPLITUDES`.
+    fsi_tol : float
+        FSI tolerance of the identification flights.
+    trim_result : TrimResult, optional
+        Linearise about this trim (default the cached trim of the env).
+    trim_tol : float
+        Largest accepted trim residual [N, N m].
+    check_stable : bool
+        Raise :class:`~gustenv.errors.UnstableModelError` if the reduced model is unstable.
+    cache_dir : None, False or path
+        Disk cache folder (None: ``$GUSTENV_CACHE_DIR`` or ~/.cache/gustenv; False: none); the
+        model is stored under ``<cache_dir>/linear/<key>.npz`` (:func:`linear_key`), the
+        pulse responses under ``<cache_dir>/linear/pulses/`` (an interrupted build resumes).
+    progress : callable(str), optional
+        Called with a message when the pulse flights are done.
+    workers : int
+        Processes flying the pulse flights in parallel (10 flights for all inputs).
+
+    Raises
+    ------
+    TrimError
+        The trim's residual exceeds ``trim_tol``.
+    ModelOrderError
+        ``order`` is outside 1 .. the rank of the identified Hankel matrix.
+    UnstableModelError
+        The reduced model has an eigenvalue outside the unit circle.
+    """
+    from gustenv.envs.cache import cache_dir as folder_of, get_model, get_trim, trim_key
+
+    cm = get_model(model)
+    tr = trim_result if trim_result is not None else get_trim(
+        cm, airspeed=airspeed, rho=rho, gravity=gravity, dt=dt, wake_panels=wake_panels,
+        disk=cache_dir)
+    if not float(np.abs(tr.residual).max()) <= trim_tol:
+        raise TrimError(tr.residual, trim_tol)
+    if not (np.isfinite(duration) and duration >= 4 * dt):
+        raise ValueError(f"duration must be >= 4 dt = {4 * dt} s; got {duration}")
+    inputs = tuple(inputs)
+    unknown = set(inputs) - set(DEFAULT_AMPLITUDES) or \
+        set(amplitudes or {}) - set(DEFAULT_AMPLITUDES)
+    if unknown or not inputs:
+        raise ValueError(f"unknown input channel(s) {sorted(unknown)}; valid: {INPUTS}")
+    amps = {k: float(v) for k, v in {**DEFAULT_AMPLITUDES, **(amplitudes or {})}.items()}
+    n_steps = int(round(duration / dt))
+    settings = {"n_steps": n_steps, "order": order, "rtol": float(rtol), "inputs": inputs,
+                "amplitudes": tuple(sorted(amps.items())), "fsi_tol": float(fsi_tol),
+                "alpha": float(tr.alpha), "elevator": float(tr.elevator),
+                "thrust": float(tr.thrust)}
+    tkey = trim_key(cm, tr.airspeed, tr.rho, tr.gravity, dt, wake_panels)
+    key = linear_key(tkey, settings)
+    pulse_key = linear_key(tkey, {k: v for k, v in settings.items()
+                                  if k not in ("order", "rtol", "inputs")},
+                           modules=("identification.py", "channels.py"))
+    folder = folder_of(cache_dir)
+    path = folder / "linear" / f"{key}.npz" if folder is not None else None
+    store = (lambda name: folder / "linear" / "pulses" / f"{pulse_key[:32]}_{name}.npy") \
+        if folder is not None else None
+    if path is not None and path.exists():
+        try:
+            lin = LinearModel.load(path)
+            log.info("linear model read from %s", path)
+            return lin
+        except (OSError, ValueError, KeyError) as err:
+            log.warning("ignoring unreadable linear model %s (%s)", path, err)
+    start = time.perf_counter()
+    make_sim = functools.partial(_make_sim, cm, tr, dt, wake_panels, fsi_tol)
+    markov = impulse_responses(make_sim, n_steps, inputs=inputs, amplitudes=amps,
+                               progress=progress, store=store, workers=workers)
+    scale = np.array([amps[k] for k in inputs])
+    real = era(markov.Y, order=order, rtol=rtol, input_scale=scale,
+               check_stable=check_stable, dt=dt)
+    A, B, C, names = augment_kinematics(real.A, real.B, real.C, OUTPUTS, dt)
+    info = {"alpha": float(tr.alpha), "elevator": float(tr.elevator),
+            "thrust": float(tr.thrust), "airspeed": float(tr.airspeed),
+            "trim_loads": tr.root_loads().ravel(), "lead_distance": markov.lead_distance,
+            "aero_order": int(real.A.shape[0]),
+            "hankel_singular_values": real.hankel_singular_values,
+            "error_bound": real.error_bound, "identification_time": markov.wall_time,
+            "build_time": time.perf_counter() - start, "key": key,
+            "markov_steps": n_steps}
+    lin = LinearModel(A, B, C, np.zeros((C.shape[0], B.shape[1])), dt, inputs, names, info)
+    log.info("linear model: %d balanced states (+4 kinematic), bound %.3g, built in %.1f s",
+             real.A.shape[0], real.error_bound, info["build_time"])
+    if path is not None:
+        try:
+            lin.save(path)
+        except OSError as err:
+            log.warning("could not write linear model cache %s (%s)", path, err)
+    return lin

@@ -1,0 +1,296 @@
+"""The linear flight model: a discrete-time state-space system about a trim.
+
+``x_(k+1) = A x_k + B u_k``, ``y_k = C x_k + D u_k`` at the time step ``dt``, with ``u`` the
+control deflections about trim and the gust velocity at the gust lead point
+(:mod:`gustenv.linear.channels`) and ``y`` the deviations of root loads and flight state from
+trim. The state is the balanced aeroelastic state of the realisation followed by four
+kinematic integrators (altitude, heading, along- and cross-track position), which are exact
+and marginally stable by nature (eigenvalue 1).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from gustenv._atomic import atomic_path
+from gustenv.linear.channels import (CONTROL_INPUTS, GUST_INPUTS, KINEMATIC, flight_axes)
+from gustenv.wind import WindField
+
+__all__ = ["LinearModel", "Mode", "augment_kinematics"]
+
+#: Typical magnitudes used to weigh outputs when naming modes (loads [N m], angles [rad],
+#: rates [rad/s], speeds [m/s], tip heights [m]).
+_TYPICAL = {"torsion": 50.0, "oop": 500.0, "ip": 500.0, "vertical_speed": 1.0, "pitch": 0.05,
+            "roll": 0.05, "heading_rate": 0.05, "airspeed": 1.0, "alpha": 0.05,
+            "sideslip": 0.05, "p": 0.1, "q": 0.1, "r": 0.1, "tip_z": 0.2,
+            "forward_speed": 1.0, "lateral_speed": 1.0, "altitude": 1.0, "heading": 0.05,
+            "along_track": 1.0, "cross_track": 1.0}
+
+
+def _typical(name: str) -> float:
+    for key, v in _TYPICAL.items():
+        if name == key or name.startswith(key + "_"):
+            return v
+    return 1.0
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One eigenvalue of the linear model (one per complex-conjugate pair).
+
+    Attributes
+    ----------
+    name : str
+        Identified physical mode (e.g. ``"phugoid"``, ``"short period"``,
+        ``"symmetric wing bending"``) or ``"aeroelastic"`` where none fits.
+    z : complex
+        Discrete-time eigenvalue.
+    frequency : float
+        Undamped natural frequency |log(z)| / dt / (2 pi) [Hz].
+    damped_frequency : float
+        Im(log z) / dt / (2 pi) [Hz].
+    damping : float
+        Damping ratio -Re(s) / |s|, s = log(z) / dt.
+    period : float
+        Damped period [s] (inf for a real mode).
+    time_constant : float
+        -1 / Re(s) [s] (negative: growth).
+    participation : dict
+        Output name -> share of the mode's scaled output magnitude.
+    """
+
+    name: str
+    z: complex
+    frequency: float
+    damped_frequency: float
+    damping: float
+    period: float
+    time_constant: float
+    participation: dict = field(repr=False)
+
+
+def augment_kinematics(A, B, C, outputs: tuple, dt: float):
+    """Append the kinematic integrators of :data:`~gustenv.linear.channels.KINEMATIC`:
+    ``z_(k+1) = z_k + dt / 2 (v_k + v_(k+1))`` with ``v = C_v x``. Returns (A, B, C, names)."""
+    n, m = B.shape
+    rows = [outputs.index(rate) for _, rate in KINEMATIC]
+    Cv = C[rows]
+    k = len(rows)
+    A2 = np.zeros((n + k, n + k))
+    A2[:n, :n] = A
+    A2[n:, :n] = 0.5 * dt * Cv @ (np.eye(n) + A)
+    A2[n:, n:] = np.eye(k)
+    B2 = np.vstack([B, 0.5 * dt * Cv @ B])
+    C2 = np.zeros((C.shape[0] + k, n + k))
+    C2[:C.shape[0], :n] = C
+    C2[C.shape[0]:, n:] = np.eye(k)
+    return A2, B2, C2, tuple(outputs) + tuple(name for name, _ in KINEMATIC)
+
+
+class LinearModel:
+    """A linear aeroelastic flight model about a trim (see the module docstring).
+
+    Parameters
+    ----------
+    A, B, C, D : arrays (n, n), (n, m), (p, n), (p, m)
+    dt : float
+        Time step [s].
+    inputs, outputs : tuple of str
+        Channel names (:mod:`gustenv.linear.channels`).
+    info : dict
+        Trim and build data: ``alpha``, ``elevator``, ``thrust``, ``airspeed`` (trim, SI),
+        ``trim_loads`` (6,) [N m], ``lead_distance`` [m] (gust lead point ahead of the
+        reference point), ``aero_order`` (balanced states before the integrators),
+        ``hankel_singular_values``, ``error_bound``, ``build_time`` [s], ``key``.
+    """
+
+    def __init__(self, A, B, C, D, dt: float, inputs, outputs, info: dict):
+        self.A, self.B = np.ascontiguousarray(A, float), np.ascontiguousarray(B, float)
+        self.C, self.D = np.ascontiguousarray(C, float), np.ascontiguousarray(D, float)
+        n, m = self.B.shape
+        p = self.C.shape[0]
+        if self.A.shape != (n, n) or self.C.shape != (p, n) or self.D.shape != (p, m):
+            raise ValueError(f"inconsistent shapes A {self.A.shape}, B {self.B.shape}, "
+                             f"C {self.C.shape}, D {self.D.shape}")
+        self.dt = float(dt)
+        self.inputs, self.outputs = tuple(inputs), tuple(outputs)
+        if len(self.inputs) != m or len(self.outputs) != p:
+            raise ValueError(f"{len(self.inputs)} input and {len(self.outputs)} output names "
+                             f"for B {self.B.shape}, C {self.C.shape}")
+        self.info = dict(info)
+        self.input_index = {k: i for i, k in enumerate(self.inputs)}
+        self.output_index = {k: i for i, k in enumerate(self.outputs)}
+        self.controls = tuple(c for c in self.inputs if c in CONTROL_INPUTS)
+        self.gusts = tuple(c for c in self.inputs if c in GUST_INPUTS)
+        self.x = np.zeros(n)
+
+    @property
+    def order(self) -> int:
+        return self.A.shape[0]
+
+    # ------------------------------------------------------------------ stepping
+    def reset(self) -> None:
+        """Back to the trim (zero state)."""
+        self.x = np.zeros(self.order)
+
+    def _input(self, u, gust) -> np.ndarray:
+        vec = np.zeros(len(self.inputs))
+        for group, values in (("control", u), ("gust", gust)):
+            if values is None:
+                continue
+            if isinstance(values, dict):
+                for k, v in values.items():
+                    if k not in self.input_index:
+                        raise ValueError(f"unknown {group} input {k!r}; inputs: {self.inputs}")
+                    vec[self.input_index[k]] = float(v)
+            else:
+                names = self.controls if group == "control" else self.gusts
+                arr = np.asarray(values, dtype=float).ravel()
+                if arr.size != len(names):
+                    raise ValueError(f"{group} must have {len(names)} entries {names}; got "
+                                     f"{arr.size}")
+                for k, v in zip(names, arr):
+                    vec[self.input_index[k]] = v
+        if not np.all(np.isfinite(vec)):
+            raise ValueError(f"inputs must be finite; got {vec.tolist()}")
+        return vec
+
+    def step(self, u=None, gust=None) -> np.ndarray:
+        """Advance one step with control deflections ``u`` about trim [rad] (dict by name or
+        array in ``self.controls`` order) held during the step and the gust ``gust`` at the
+        lead point at the step's start [m/s] (dict or array in ``self.gusts`` order: forward,
+        left, up); returns the outputs at the step's end (deviations from trim)."""
+        vec = self._input(u, gust)
+        self.x = self.A @ self.x + self.B @ vec
+        return self.C @ self.x
+
+    def output(self) -> np.ndarray:
+        """Outputs now (deviations from trim), without feed-through."""
+        return self.C @ self.x
+
+    def simulate(self, wind: WindField, duration: float, controls=None, *,
+                 position=(0.0, 0.0, 10.0), heading: float = math.pi,
+                 mean_wind=None) -> dict:
+        """Fly ``duration`` seconds from trim through ``wind``.
+
+        The gust input at step k is the wind at the gust lead point (``lead_distance`` ahead
+        of the reference point on the flight path) at t_k, less ``mean_wind`` (default: the
+        wind at ``position`` at t = 0), in the trim flight frame. The reference point moves
+        along the trimmed track at airspeed plus mean wind, plus the model's along-,
+        cross-track and altitude deviations.
+
+        Parameters
+        ----------
+        controls : None, dict, (n_steps, n_controls) array or callable(k, y) -> dict
+            Deflections about trim [rad].
+
+        Returns
+        -------
+        dict with ``t`` (n + 1,), ``y`` (n + 1, p) outputs, ``u`` (n, m) inputs, ``outputs``.
+        """
+        if not (np.isfinite(duration) and duration > 0):
+            raise ValueError(f"duration must be > 0 s; got {duration}")
+        n = int(round(duration / self.dt))
+        pos0 = np.asarray(position, dtype=float)
+        axes = flight_axes(heading)
+        mean = wind.velocity(pos0[None], 0.0)[0] if mean_wind is None else \
+            np.asarray(mean_wind, dtype=float)
+        ground = mean + self.info["airspeed"] * axes[0]
+        lead = self.info["lead_distance"]
+        idx = [self.output_index[k] for k in ("along_track", "cross_track", "altitude")]
+        gust_rows = [GUST_INPUTS.index(g) for g in self.gusts]
+        self.reset()
+        y = np.zeros((n + 1, len(self.outputs)))
+        uu = np.zeros((n, len(self.inputs)))
+        for k in range(n):
+            t = k * self.dt
+            dev = y[k, idx]
+            p = pos0 + ground * t + (dev[0] + lead) * axes[0] + dev[1] * axes[1]
+            p[2] += dev[2]
+            g = axes[gust_rows] @ (wind.velocity(p[None], t)[0] - mean)
+            if callable(controls):
+                u = controls(k, y[k])
+            elif controls is None or isinstance(controls, dict):
+                u = controls
+            else:
+                u = np.asarray(controls)[k]
+            y[k + 1] = self.step(u, g)
+            uu[k] = self._input(u, g)
+        return {"t": np.arange(n + 1) * self.dt, "y": y, "u": uu, "outputs": self.outputs}
+
+    # ------------------------------------------------------------------ analysis
+    def eigen(self) -> list:
+        """The model's modes (one per conjugate pair; the kinematic integrators left out),
+        sorted by natural frequency; see :class:`Mode`."""
+        na = int(self.info.get("aero_order", self.order))
+        z, V = np.linalg.eig(self.A[:na, :na])
+        Y = self.C[:, :na] @ V
+        scale = np.array([_typical(k) for k in self.outputs])
+        modes = []
+        for i in np.flatnonzero(z.imag >= -1e-12):
+            s = np.log(complex(z[i])) / self.dt
+            wn = abs(s)
+            share = np.abs(Y[:, i]) / scale
+            share = share / max(share.sum(), 1e-300)
+            part = {k: float(v) for k, v in zip(self.outputs, share)}
+            yr, yl = (Y[self.output_index[k], i] if k in self.output_index else 0.0
+                      for k in ("oop_right", "oop_left"))
+            symmetric = (yr * np.conj(yl)).real >= 0
+            modes.append(Mode(_mode_name(part, s, symmetric), complex(z[i]), wn / (2 * np.pi),
+                              abs(s.imag) / (2 * np.pi), -s.real / wn if wn > 0 else 0.0,
+                              2 * np.pi / abs(s.imag) if abs(s.imag) > 1e-12 else math.inf,
+                              -1.0 / s.real if s.real != 0 else math.inf, part))
+        return sorted(modes, key=lambda m: m.frequency)
+
+    def poles(self) -> np.ndarray:
+        """Continuous-time equivalents ``log(z) / dt`` of all eigenvalues [1/s]."""
+        return np.log(np.linalg.eigvals(self.A).astype(complex)) / self.dt
+
+    # ------------------------------------------------------------------ storage
+    def save(self, path) -> None:
+        """Write to ``path`` (.npz)."""
+        scalars = {k: v for k, v in self.info.items() if not isinstance(v, np.ndarray)}
+        arrays = {f"info_{k}": v for k, v in self.info.items() if isinstance(v, np.ndarray)}
+        with atomic_path(path) as tmp, open(tmp, "wb") as f:
+            np.savez(f, A=self.A, B=self.B, C=self.C, D=self.D, dt=self.dt,
+                     inputs=np.array(self.inputs), outputs=np.array(self.outputs),
+                     info=json.dumps(scalars), **arrays)
+
+    @classmethod
+    def load(cls, path) -> "LinearModel":
+        """Read a model written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as f:
+            info = json.loads(str(f["info"]))
+            info.update({k[5:]: f[k] for k in f.files if k.startswith("info_")})
+            return cls(f["A"], f["B"], f["C"], f["D"], float(f["dt"]),
+                       tuple(str(s) for s in f["inputs"]), tuple(str(s) for s in f["outputs"]),
+                       info)
+
+
+def _mode_name(part: dict, s: complex, symmetric: bool) -> str:
+    """A physical name from a mode's output participation (heuristic; "aeroelastic" when no
+    group dominates)."""
+    def total(*keys):
+        return sum(v for k, v in part.items() if any(k == q or k.startswith(q + "_")
+                                                      for q in keys))
+    oscill = abs(s.imag) > 1e-3 * max(abs(s), 1e-12)
+    loads = total("torsion", "oop", "ip")
+    lon = total("airspeed", "alpha", "pitch", "q", "vertical_speed", "forward_speed")
+    lat = total("roll", "p", "r", "sideslip", "heading_rate", "lateral_speed")
+    tips = total("tip_z")
+    if loads + tips > max(lon, lat):
+        kind = max((total("torsion"), "torsion"), (total("oop") + tips, "bending"),
+                   (total("ip"), "in-plane bending"))[1]
+        return f"{'symmetric' if symmetric else 'antisymmetric'} wing {kind}"
+    if lon >= lat:
+        if not oscill:
+            return "longitudinal (real)"
+        return "phugoid" if total("airspeed", "forward_speed") > total("alpha", "q") \
+            else "short period"
+    if not oscill:
+        return "roll subsidence" if total("p") > total("roll", "heading_rate") else "spiral"
+    return "dutch roll"

@@ -1,0 +1,54 @@
+"""Fixtures of the linear-model tests: the small HALE of the env tests and its linear model,
+built once per session into a session cache folder.
+
+The small model (3 + 1 elements per semi-wing, one element elsewhere, 4 wake rows) has the
+same physics as the default aircraft at ~1/30 of the cost per coupled step; its pulse
+responses are flown for 1.5 s only, enough for the root loads' fast dynamics and for a gust
+to cross the aircraft.
+"""
+
+import os
+
+import pytest
+
+from gustenv.aircraft import hale
+from gustenv.sim import build_model
+
+SMALL = dict(wing_elements=(3, 1), fuselage_elements=1, fin_elements=1, tail_elements=1)
+
+#: linearise() options of the small model (controls of the env and the vertical gust)
+SMALL_LINEAR = dict(duration=1.5, inputs=("elevator", "aileron_left", "aileron_right",
+                                          "gust_up"))
+
+
+@pytest.fixture(scope="session", autouse=True)
+def linear_cache_dir(tmp_path_factory):
+    """Point the on-disk trim and linear-model caches at a session folder."""
+    path = tmp_path_factory.mktemp("gustenv_linear_cache")
+    old = os.environ.get("GUSTENV_CACHE_DIR")
+    os.environ["GUSTENV_CACHE_DIR"] = str(path)
+    yield path
+    if old is None:
+        os.environ.pop("GUSTENV_CACHE_DIR", None)
+    else:
+        os.environ["GUSTENV_CACHE_DIR"] = old
+
+
+@pytest.fixture(scope="session")
+def small_model():
+    return build_model(hale("flexible", **SMALL))
+
+
+@pytest.fixture(scope="session")
+def small_trim(small_model):
+    from gustenv.envs.cache import get_trim
+
+    return get_trim(small_model, airspeed=10.0, rho=1.225, gravity=9.81, dt=0.025,
+                    wake_panels=4)
+
+
+@pytest.fixture(scope="session")
+def small_linear(small_model, small_trim):
+    from gustenv.linear import linearise
+
+    return linearise(small_model, wake_panels=4, trim_result=small_trim, **SMALL_LINEAR)
