@@ -13,7 +13,8 @@ Differences from the nonlinear env (by construction of a linear model): the load
 flight state are deviations superposed linearly; ``ground_strike`` tests the trimmed
 aircraft's lowest point moved by the altitude deviation; ``solver_nonconvergence`` cannot
 happen and ``info["fsi_iterations"]`` is 0; there is no ``render``. Only the elevator and
-aileron channels exist (``rudder`` and ``thrust`` raise).
+aileron channels exist (``rudder`` and ``thrust`` raise). ``env.sim`` is a view with the
+``t``, ``wind``, ``flight_state()`` and ``root_loads()`` the baseline controllers read.
 """
 
 from __future__ import annotations
@@ -71,9 +72,14 @@ class LinearHALEEnv(HALEEnv):
         self._loads_rows = np.array([out[k] for k in ("torsion_right", "oop_right", "ip_right",
                                                       "torsion_left", "oop_left", "ip_left")])
         self._i = {k: out[k] for k in ("altitude", "vertical_speed", "pitch", "roll", "heading",
-                                       "airspeed", "alpha", "p", "q", "r", "tip_z_right",
-                                       "tip_z_left", "along_track", "cross_track")}
+                                       "airspeed", "alpha", "sideslip", "p", "q", "r",
+                                       "tip_z_right", "tip_z_left", "along_track",
+                                       "cross_track", "forward_speed", "lateral_speed")}
         self._centres = np.array([self._centre[c] for c in self.channels])
+        self._authorities = np.array([self.authority[c] for c in self.channels])
+        self._load_scale2 = np.tile(self.load_scale, 2)
+        self._limits2 = np.tile(self.structural_limits, 2)
+        self._rate_rows = np.array([out[k] for k in ("p", "q", "r")])
         self._rates = np.array([self.rate[c] * self.dt for c in self.channels])
         st = self.trim.state
         self._rel_nodes = st.pos - st.pos[self.model.reference_node]
@@ -119,6 +125,7 @@ class LinearHALEEnv(HALEEnv):
         self.t = 0.0
         self.steps = 0
         self._done = False
+        self.sim = _LinearView(self)
         obs, _ = self._observe_linear()
         info = {"t": 0.0, "turbulence_seed": self.wind_seed, "offset_y": self.offset_y,
                 "root_loads": self._root_loads()}
@@ -134,7 +141,7 @@ class LinearHALEEnv(HALEEnv):
         if not np.all(np.isfinite(a)) or np.any(np.abs(a) > 1.0):
             raise ValueError(f"action {a.tolist()} must be finite and in [-1, 1] (the action "
                              f"space {self.action_space})")
-        command = self._centres + a * self._authority_vec()
+        command = self._centres + a * self._authorities
         sq = np.zeros(3)
         done_sub, term, trunc = 0, "", ""
         u = np.zeros(self._B.shape[1])
@@ -154,7 +161,7 @@ class LinearHALEEnv(HALEEnv):
             self.x = self._A @ self.x + self._B @ u
             self.y = self._C @ self.x
             self.t += self.dt
-            d = self.y[self._loads_rows] / np.tile(self.load_scale, 2)
+            d = self.y[self._loads_rows] / self._load_scale2
             sq += 0.5 * (d[:3] ** 2 + d[3:] ** 2)
             done_sub += 1
             term = self._limits_linear()
@@ -178,7 +185,7 @@ class LinearHALEEnv(HALEEnv):
         if done_sub:
             mean_sq = sq / done_sub
         else:
-            d = self.y[self._loads_rows] / np.tile(self.load_scale, 2)
+            d = self.y[self._loads_rows] / self._load_scale2
             mean_sq = 0.5 * (d[:3] ** 2 + d[3:] ** 2)
         terms = self._reward_terms(mean_sq, self._flight(), a, bool(term))
         reward = float(sum(terms.values()))
@@ -195,12 +202,10 @@ class LinearHALEEnv(HALEEnv):
 
     def close(self):
         self.x = None
+        self.sim = None
         self._done = True
 
     # ------------------------------------------------------------------ pieces
-    def _authority_vec(self) -> np.ndarray:
-        return np.array([self.authority[c] for c in self.channels])
-
     def _reference_position(self) -> np.ndarray:
         y, i = self.y, self._i
         p = self._pos0 + self._ground * self.t + y[i["along_track"]] * self._axes[0] \
@@ -230,7 +235,7 @@ class LinearHALEEnv(HALEEnv):
         alt = self.altitude + self._w0[2] * self.t + y[i["altitude"]]
         if alt + self._low <= 0.0:
             return "ground_strike"
-        if np.any(np.abs(y[self._loads_rows]) > np.tile(self.structural_limits, 2)):
+        if np.any(np.abs(y[self._loads_rows]) > self._limits2):
             return "structural_limit"
         if abs(self.trim.alpha + y[i["pitch"]]) > self.max_pitch or \
                 abs(y[i["roll"]]) > self.max_roll:
@@ -238,7 +243,7 @@ class LinearHALEEnv(HALEEnv):
         if not self.airspeed_limits[0] <= self.airspeed + y[i["airspeed"]] <= \
                 self.airspeed_limits[1]:
             return "airspeed_limit"
-        if max(abs(y[i["p"]]), abs(y[i["q"]]), abs(y[i["r"]])) > self.max_angular_rate:
+        if np.abs(y[self._rate_rows]).max() > self.max_angular_rate:
             return "angular_rate_limit"
         if abs(alt - self.altitude) > self.max_altitude_error:
             return "altitude_limit"
@@ -281,6 +286,35 @@ class LinearHALEEnv(HALEEnv):
             clipped = [self.observation_entries[k].name for k in np.flatnonzero(out)]
             raw = np.clip(raw, -self._bounds, self._bounds)
         return raw.astype(np.float32), clipped
+
+
+class _LinearView:
+    """What controllers read from ``env.sim`` of the nonlinear env — ``t``, ``wind``,
+    ``flight_state()`` and ``root_loads()`` — from the linear env's outputs."""
+
+    def __init__(self, env: LinearHALEEnv):
+        self._env = env
+        self.wind = env.wind
+
+    @property
+    def t(self) -> float:
+        return self._env.t
+
+    def root_loads(self) -> np.ndarray:
+        return self._env._root_loads()
+
+    def flight_state(self) -> dict:
+        env = self._env
+        y, i = env.y, env._i
+        fs = env._flight()
+        vel = env._ground + np.array([*(y[i["forward_speed"]] * env._axes[0][:2] +
+                                        y[i["lateral_speed"]] * env._axes[1][:2]),
+                                      y[i["vertical_speed"]]])
+        fs.update({"velocity_G": vel, "alpha": env.trim.alpha + float(y[i["alpha"]]),
+                   "sideslip": float(y[i["sideslip"]]), "wind": env.wind.velocity(
+                       fs["position"][None], env.t)[0],
+                   "tip_z": env._trim_tip() + y[[i["tip_z_right"], i["tip_z_left"]]]})
+        return fs
 
 
 def _frame(heading: float, pitch: float) -> np.ndarray:

@@ -1,11 +1,13 @@
 """``linearise``: the linear flight model of an aircraft about its level-flight trim, cached on
 disk.
 
-Route (measured against the alternatives in ``docs/linear.md``): the Markov parameters of the
-nonlinear coupled discrete-time map about the trim, by central differences of pulse
-responses (:mod:`gustenv.linear.identification`), realised and reduced in one balanced step
-by ERA with the order set by the Hankel-singular-value bound
-(:mod:`gustenv.linear.realisation`), then closed with the exact kinematic integrators.
+Route (``docs/linear/README.md``): the Markov parameters of the nonlinear coupled
+discrete-time map about the trim, by central differences of pulse responses
+(:mod:`gustenv.linear.identification`); a balanced realisation of them by ERA at the order
+where the Hankel singular values reach the responses' noise (``ERA_RTOL``: the "full"
+identified model, checked stable); square-root balanced truncation of that model to the order
+set by the Hankel-singular-value error bound ``rtol`` (:mod:`gustenv.linear.realisation`);
+then the exact kinematic integrators (:func:`~gustenv.linear.model.augment_kinematics`).
 """
 
 from __future__ import annotations
@@ -18,11 +20,11 @@ from pathlib import Path
 
 import numpy as np
 
-from gustenv.errors import TrimError
+from gustenv.errors import ModelOrderError, TrimError
 from gustenv.linear.channels import INPUTS, OUTPUTS
 from gustenv.linear.identification import DEFAULT_AMPLITUDES, impulse_responses
 from gustenv.linear.model import LinearModel, augment_kinematics
-from gustenv.linear.realisation import era
+from gustenv.linear.realisation import balanced_truncation, era
 
 __all__ = ["linearise", "linear_key", "DEFAULT_FSI_TOL", "TRIM_TOL"]
 
@@ -31,6 +33,11 @@ log = logging.getLogger(__name__)
 #: FSI tolerance of the identification flights (the env's is 1e-4): the pulse responses are
 #: differences of two flights, so the coupling error must stay well below them.
 DEFAULT_FSI_TOL = 1e-6
+
+#: Relative Hankel-singular-value bound of the ERA realisation (the "full" identified model
+#: that balanced truncation then reduces): its discarded tail is at the pulse responses'
+#: noise level.
+ERA_RTOL = 1e-5
 
 #: Largest trim residual (force [N] / moment [N m]) accepted as a trim.
 TRIM_TOL = 1e-3
@@ -74,7 +81,7 @@ def _make_sim(cm, tr, dt, wake_panels, fsi_tol, wind):
 
 def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
               rho: float = 1.225, gravity: float = 9.81, wake_panels: int = 20,
-              duration: float = 30.0, order: int | None = None, rtol: float = 1e-3,
+              duration: float = 30.0, order: int | None = None, rtol: float = 1e-5,
               inputs=INPUTS, amplitudes: dict | None = None,
               fsi_tol: float = DEFAULT_FSI_TOL, trim_result=None, trim_tol: float = TRIM_TOL,
               check_stable: bool = True, cache_dir=None, progress=None,
@@ -165,14 +172,26 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
     markov = impulse_responses(make_sim, n_steps, inputs=inputs, amplitudes=amps,
                                progress=progress, store=store, workers=workers)
     scale = np.array([amps[k] for k in inputs])
-    real = era(markov.Y, order=order, rtol=rtol, input_scale=scale,
-               check_stable=check_stable, dt=dt)
+    peak = np.abs(markov.Y * scale[None, None, :]).max(axis=(0, 2))
+    out_scale = np.where(peak > 0, peak, 1.0)
+    full = era(markov.Y, rtol=ERA_RTOL, input_scale=scale, output_scale=out_scale,
+               check_stable=True, dt=dt)
+    if order is not None and isinstance(order, (int, np.integer)) and \
+            order > full.A.shape[0]:
+        raise ModelOrderError(order, full.A.shape[0])
+    if check_stable:
+        real = balanced_truncation(full.A, full.B, full.C, order=order, rtol=rtol,
+                                   input_scale=scale, output_scale=out_scale, dt=dt)
+    else:
+        real = full if order is None else era(markov.Y, order=order, input_scale=scale,
+                                              output_scale=out_scale, check_stable=False)
     A, B, C, names = augment_kinematics(real.A, real.B, real.C, OUTPUTS, dt)
     info = {"alpha": float(tr.alpha), "elevator": float(tr.elevator),
             "thrust": float(tr.thrust), "airspeed": float(tr.airspeed),
             "trim_loads": tr.root_loads().ravel(), "lead_distance": markov.lead_distance,
-            "aero_order": int(real.A.shape[0]),
+            "aero_order": int(real.A.shape[0]), "full_order": int(full.A.shape[0]),
             "hankel_singular_values": real.hankel_singular_values,
+            "era_singular_values": full.hankel_singular_values,
             "error_bound": real.error_bound, "identification_time": markov.wall_time,
             "build_time": time.perf_counter() - start, "key": key,
             "markov_steps": n_steps}

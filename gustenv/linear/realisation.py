@@ -62,11 +62,13 @@ class Realisation:
 
 
 def order_for_bound(sigma: np.ndarray, rtol: float) -> int:
-    """The smallest n with ``2 sum_(i > n) sigma_i <= rtol * 2 sum_i sigma_i``."""
+    """The smallest n with ``2 sum_(i > n) sigma_i <= rtol * sigma_1``: the balanced-
+    truncation bound on the H-infinity error, relative to the largest Hankel singular value
+    (a lower bound of the H-infinity norm)."""
     if not (np.isfinite(rtol) and 0 < rtol < 1):
         raise ValueError(f"rtol must be in (0, 1); got {rtol}")
     tail = np.concatenate([np.cumsum(sigma[::-1])[::-1], [0.0]])   # tail[n] = sum_(i>=n)
-    return int(np.flatnonzero(tail <= rtol * tail[0])[0])
+    return int(np.flatnonzero(2.0 * tail <= rtol * sigma[0])[0])
 
 
 def lag_set(last: int, dense: int, count: int) -> np.ndarray:
@@ -89,7 +91,8 @@ def era(Y: np.ndarray, *, order: int | None = None, rtol: float = 1e-3,
     Parameters
     ----------
     order : int, optional
-        State dimension; default the smallest meeting ``rtol`` (:func:`order_for_bound`).
+        State dimension; default the smallest meeting ``rtol`` (:func:`order_for_bound`),
+        lowered (with ``check_stable``) to the largest order whose realisation is stable.
     rtol : float
         Relative Hankel-singular-value error bound for the automatic order.
     input_scale, output_scale : (m,), (p,)
@@ -145,16 +148,27 @@ def era(Y: np.ndarray, *, order: int | None = None, rtol: float = 1e-3,
     H1 = Ys[lag + 2].transpose(0, 2, 1, 3).reshape(r * p, s * m)
     U, sig, Vt = sla.svd(H0, full_matrices=False, lapack_driver="gesdd")
     rank = int(np.sum(sig > sig[0] * 1e-13))
-    if order is None:
-        order = max(1, order_for_bound(sig, rtol))
+    automatic = order is None
+    if automatic:
+        order = max(1, min(order_for_bound(sig, rtol), rank))
     if not isinstance(order, (int, np.integer)) or not 1 <= order <= rank:
         raise ModelOrderError(order, rank)
+
+    def realise(n):
+        half = np.sqrt(sig[:n])
+        A = (U[:, :n].T @ H1 @ Vt[:n].T) / half[:, None] / half[None, :]
+        B = (half[:, None] * Vt[:n, :m]) / su[None, :]
+        C = sy[:, None] * (U[:p, :n] * half[None, :])
+        return A, B, C
+
     n = int(order)
-    half = np.sqrt(sig[:n])
-    Ur, Vr = U[:, :n], Vt[:n].T
-    A = (Ur.T @ H1 @ Vr) / half[:, None] / half[None, :]
-    B = (half[:, None] * Vt[:n, :m]) / su[None, :]
-    C = sy[:, None] * (U[:p, :n] * half[None, :])
+    A, B, C = realise(n)
+    if check_stable and automatic:
+        # the largest order within the bound whose realisation is stable: the spurious modes
+        # ERA fits to noise and to truncated slow responses come with the small sigma_i
+        while n > 1 and np.abs(np.linalg.eigvals(A)).max() > 1.0 + stability_tol:
+            n -= 1
+            A, B, C = realise(n)
     if check_stable:
         globals()["check_stable"](A, stability_tol, dt)
     return Realisation(A, B, C, sig, float(2.0 * sig[n:].sum()))

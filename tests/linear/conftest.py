@@ -2,9 +2,8 @@
 built once per session into a session cache folder.
 
 The small model (3 + 1 elements per semi-wing, one element elsewhere, 4 wake rows) has the
-same physics as the default aircraft at ~1/30 of the cost per coupled step; its pulse
-responses are flown for 1.5 s only, enough for the root loads' fast dynamics and for a gust
-to cross the aircraft.
+same physics as the default aircraft at a fraction of the cost per coupled step; at
+dt = 0.1 s its 20 s pulse responses (six flights) take ~1,200 coupled steps.
 """
 
 import os
@@ -14,11 +13,8 @@ import pytest
 from gustenv.aircraft import hale
 from gustenv.sim import build_model
 
-SMALL = dict(wing_elements=(3, 1), fuselage_elements=1, fin_elements=1, tail_elements=1)
+from linear_helpers import DT, SMALL, SMALL_LINEAR
 
-#: linearise() options of the small model (controls of the env and the vertical gust)
-SMALL_LINEAR = dict(duration=1.5, inputs=("elevator", "aileron_left", "aileron_right",
-                                          "gust_up"))
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -43,7 +39,7 @@ def small_model():
 def small_trim(small_model):
     from gustenv.envs.cache import get_trim
 
-    return get_trim(small_model, airspeed=10.0, rho=1.225, gravity=9.81, dt=0.025,
+    return get_trim(small_model, airspeed=10.0, rho=1.225, gravity=9.81, dt=DT,
                     wake_panels=4)
 
 

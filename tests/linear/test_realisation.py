@@ -77,8 +77,8 @@ def test_truncation_error_within_the_hankel_bound():
             err = max(np.linalg.norm(g, 2) for g in G - freq(r.A, r.B, r.C))
             assert err <= 2 * sig[n:8].sum() * (1 + 1e-6)
             assert r.error_bound == pytest.approx(2 * sig[n:8].sum(), rel=1e-5, abs=1e-9)
-    assert order_for_bound(sig, 0.05) == int(np.flatnonzero(
-        np.concatenate([np.cumsum(sig[::-1])[::-1], [0]]) <= 0.05 * sig.sum())[0])
+    n = order_for_bound(sig[:8], 0.05)
+    assert 2 * sig[n:8].sum() <= 0.05 * sig[0] < 2 * sig[n - 1:8].sum()
 
 
 def test_order_beyond_the_full_model_raises():

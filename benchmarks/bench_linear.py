@@ -1,0 +1,95 @@
+"""Linear flight model (issue 15): ROM build time and ``fidelity="linear"`` env steps/s.
+
+Run: ``python benchmarks/bench_linear.py`` (default flexible HALE; the first run flies the
+pulse responses, minutes, then the model comes from the disk cache: the build time printed is
+the one recorded when it was built) or ``--small`` (the test aircraft, ~1 minute cold).
+Prints a markdown table; one core. Targets: ROM build <= 60 s for the flexible HALE; env
+>= 10,000 agent steps/s at the default control rate (control_dt = dt).
+
+Steps/s is ``--steps`` zero-action agent steps divided by their wall (and CPU) time, median
+of ``--repeat`` runs, per turbulence source; "model step" is ``LinearModel.step`` alone.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _common import machine, single_core, table  # noqa: E402
+
+single_core()
+
+import numpy as np  # noqa: E402
+
+SMALL = dict(wing_elements=(3, 1), fuselage_elements=1, fin_elements=1, tail_elements=1)
+SMALL_LINEAR = dict(duration=1.5, inputs=("elevator", "aileron_left", "aileron_right",
+                                          "gust_up"))
+
+
+def rate(env, steps, repeat):
+    walls, cpus = [], []
+    a = np.zeros(env.action_space.shape, np.float32)
+    for _ in range(repeat):
+        env.reset(seed=0)
+        w0, c0 = time.perf_counter(), time.process_time()
+        done = 0
+        while done < steps:
+            _, _, term, trunc, _ = env.step(a)
+            done += 1
+            if term or trunc:
+                env.reset(seed=0)
+        walls.append(time.perf_counter() - w0)
+        cpus.append(time.process_time() - c0)
+    return steps / statistics.median(walls), steps / statistics.median(cpus)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--small", action="store_true", help="the small test aircraft")
+    p.add_argument("--steps", type=int, default=20000)
+    p.add_argument("--repeat", type=int, default=5)
+    p.add_argument("--workers", type=int, default=1, help="processes for a cold build")
+    args = p.parse_args()
+    import gymnasium as gym
+
+    import gustenv  # noqa: F401
+    from gustenv.aircraft import hale
+    from gustenv.linear import linearise
+    from gustenv.sim import build_model
+
+    if args.small:
+        model, kw, lin_opts = build_model(hale("flexible", **SMALL)), dict(wake_panels=4), \
+            SMALL_LINEAR
+    else:
+        model, kw, lin_opts = "flexible", {}, {}
+    t0 = time.perf_counter()
+    lin = linearise(model, workers=args.workers, **kw, **lin_opts)
+    load = time.perf_counter() - t0
+    rows = [("ROM build (recorded at build)", f"{lin.info['build_time']:.1f} s",
+             f"{lin.info['aero_order']} balanced + 4 kinematic states "
+             f"(full ERA model {lin.info.get('full_order', '-')})"),
+            ("ROM from cache (this run)", f"{load:.2f} s", "")]
+    u = np.zeros(len(lin.controls))
+    g = np.zeros(len(lin.gusts))
+    n = 100000
+    t0 = time.perf_counter()
+    for _ in range(n):
+        lin.step(u, g)
+    rows.append(("LinearModel.step", f"{n / (time.perf_counter() - t0):,.0f} steps/s", ""))
+    for source in ("none", "vonkarman"):
+        env = gym.make("gustenv/HALE-v0", turbulence=source, case="mild", fidelity="linear",
+                       aircraft=model, duration=120.0, turbulence_pool=1,
+                       linear_options=lin_opts, **kw)
+        wall, cpu = rate(env, args.steps, args.repeat)
+        rows.append((f"env step, turbulence={source}", f"{wall:,.0f} steps/s (wall)",
+                     f"{cpu:,.0f} steps/s (CPU)"))
+    print(f"Machine: {machine()}; load average {Path('/proc/loadavg').read_text().split()[0]}")
+    print(table(rows, ("what", "value", "notes")))
+
+
+if __name__ == "__main__":
+    main()

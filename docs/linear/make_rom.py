@@ -1,0 +1,48 @@
+"""Build the flexible HALE's linear model and commit it as a product.
+
+Run from the repository root: ``python docs/linear/make_rom.py [--workers N]`` (minutes: ten
+nonlinear flights of 30 s, parallel over N processes; resumes from the pulse responses already
+flown, kept in the disk cache). Writes ``docs/linear/hale_flexible_rom.npz`` and
+``docs/linear/modes.md`` (the model's modes) and prints the build summary.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--workers", type=int, default=2)
+    args = p.parse_args()
+    from gustenv.linear import linearise
+
+    lin = linearise("flexible", workers=args.workers, progress=print)
+    lin.save(HERE / "hale_flexible_rom.npz")
+    info = lin.info
+    lines = ["# Modes of the linear flexible-HALE model", "",
+             f"Made by `python docs/linear/make_rom.py` (model key `{info['key'][:16]}`): "
+             f"{info['aero_order']} balanced states (full ERA model {info['full_order']}) "
+             f"+ 4 kinematic integrators, Hankel bound {info['error_bound']:.3g} "
+             f"(scaled), built in {info['build_time']:.0f} s.", "",
+             "| mode | frequency [Hz] | damping ratio | period [s] | time constant [s] |",
+             "|---|---|---|---|---|"]
+    for m in lin.eigen():
+        if m.frequency > 5.0:
+            continue
+        lines.append(f"| {m.name} | {m.frequency:.4f} | {m.damping:.4f} | {m.period:.3g} | "
+                     f"{m.time_constant:.3g} |")
+    (HERE / "modes.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    sig = info["hankel_singular_values"]
+    print("Hankel singular values (first 12):", np.array2string(sig[:12], precision=3))
+
+
+if __name__ == "__main__":
+    main()

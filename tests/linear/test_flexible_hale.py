@@ -1,0 +1,64 @@
+"""The committed linear model of the flexible HALE (``docs/linear/hale_flexible_rom.npz``,
+made by ``docs/linear/make_rom.py``) against fresh nonlinear flights (docs/verification.md
+item 22). Slow: each nonlinear flight is 6-20 s of the default HALE."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gustenv.linear import LinearModel
+
+ROM = Path(__file__).resolve().parents[2] / "docs" / "linear" / "hale_flexible_rom.npz"
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def flexible():
+    from gustenv.envs.cache import get_model, get_trim
+
+    model = get_model("flexible")
+    tr = get_trim(model, airspeed=10.0, rho=1.225, gravity=9.81, dt=0.025, wake_panels=20)
+    return model, tr, LinearModel.load(ROM)
+
+
+def _fly(model, tr, wind, duration):
+    from gustenv.sim import Simulation
+
+    sim = Simulation(model, wind, dt=0.025, trim_result=tr, position=(0.0, 0.0, 10.0),
+                     heading=np.pi, rate_limits=False)
+    ref = tr.root_loads()
+    return np.array([sim.step().root_loads - ref for _ in range(int(round(duration / 0.025)))])
+
+
+def _rel_rms(a, b):
+    return float(np.sqrt(np.mean((a - b) ** 2) / np.mean(b ** 2)))
+
+
+def test_small_gust_within_3_percent(flexible):
+    """0.25 m/s, 10 m vertical 1 - cos gust, 6 s: root OOP and torsion increments of the
+    linear model within 3 % relative RMS of the nonlinear model's (item 22)."""
+    from gustenv.wind import one_minus_cosine_gust
+
+    model, tr, lin = flexible
+    gust = one_minus_cosine_gust(10.0, 0.25, 5.0, axis=(-1.0, 0.0, 0.0))
+    nl = _fly(model, tr, gust, 6.0)
+    y = lin.simulate(gust, 6.0, position=(0.0, 0.0, 10.0), heading=np.pi,
+                     mean_wind=np.zeros(3))["y"][1:]
+    i = lin.output_index
+    assert _rel_rms(y[:, i["oop_right"]], nl[:, 0, 1]) < 0.03
+    assert _rel_rms(y[:, i["torsion_right"]], nl[:, 0, 0]) < 0.03
+
+
+def test_mild_von_karman_oop_rms_within_10_percent(flexible):
+    """Mild von Karman turbulence (seed 0), 20 s from (0, 0, 10 m) into the wind: the OOP
+    RMS of the linear and nonlinear models within 10 % on the same field (item 22)."""
+    from gustenv.wind import von_karman
+
+    model, tr, lin = flexible
+    field = von_karman("mild", seed=0)
+    nl = _fly(model, tr, field, 20.0)
+    y = lin.simulate(field, 20.0, position=(0.0, 0.0, 10.0), heading=np.pi)["y"][1:]
+    ratio = np.std(y[:, lin.output_index["oop_right"]]) / np.std(nl[:, 0, 1])
+    assert abs(ratio - 1.0) < 0.10
