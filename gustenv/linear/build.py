@@ -22,7 +22,8 @@ import numpy as np
 
 from gustenv.errors import ModelOrderError, TrimError
 from gustenv.linear.channels import INPUTS, OUTPUTS
-from gustenv.linear.identification import DEFAULT_AMPLITUDES, impulse_responses
+from gustenv.linear.identification import (DEFAULT_AMPLITUDES, PULSE_VERSION,
+                                           impulse_responses)
 from gustenv.linear.model import LinearModel, augment_kinematics
 from gustenv.linear.realisation import balanced_truncation, era
 
@@ -63,7 +64,7 @@ def linear_key(trim_key: str, settings: dict, modules=None) -> str:
     """SHA-256 of everything a linear model depends on: the trim's key (aircraft data, flight
     condition, dt, wake panels, solver sources), the identification and reduction settings and
     the source of this package's ``modules`` (default all; the stored pulse responses depend
-    on ``identification.py`` and ``channels.py`` only)."""
+    on ``channels.py`` and :data:`~gustenv.linear.identification.PULSE_VERSION` only)."""
     h = hashlib.sha256(trim_key.encode())
     h.update(repr(sorted(settings.items())).encode())
     h.update(_digest(modules))
@@ -153,9 +154,9 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
                 "thrust": float(tr.thrust)}
     tkey = trim_key(cm, tr.airspeed, tr.rho, tr.gravity, dt, wake_panels)
     key = linear_key(tkey, settings)
-    pulse_key = linear_key(tkey, {k: v for k, v in settings.items()
-                                  if k not in ("order", "rtol", "inputs")},
-                           modules=("identification.py", "channels.py"))
+    pulse_key = linear_key(tkey, {**{k: v for k, v in settings.items()
+                                     if k not in ("order", "rtol", "inputs")},
+                                  "version": PULSE_VERSION}, modules=("channels.py",))
     folder = folder_of(cache_dir)
     path = folder / "linear" / f"{key}.npz" if folder is not None else None
     store = (lambda name: folder / "linear" / "pulses" / f"{pulse_key[:32]}_{name}.npy") \

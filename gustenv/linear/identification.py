@@ -44,6 +44,10 @@ __all__ = ["ImpulseGust", "MarkovParameters", "impulse_responses", "gust_lead_di
 
 log = logging.getLogger(__name__)
 
+#: Version of the pulse flights' definition (pulse shapes, outputs, symmetry treatment): part
+#: of the stored pulse responses' cache key; bump it when a change alters what is flown.
+PULSE_VERSION = 1
+
 #: Pulse amplitudes per input channel ([rad] for controls, [m/s] for gusts).
 DEFAULT_AMPLITUDES = {"elevator": np.deg2rad(1.0), "aileron_left": np.deg2rad(1.0),
                       "aileron_right": np.deg2rad(1.0), "gust_forward": 0.5,
@@ -140,8 +144,9 @@ def impulse_responses(make_sim, n_steps: int, inputs=CONTROL_INPUTS + GUST_INPUT
     progress : callable(str), optional
         Called with a message after every channel.
     store : callable(name) -> path, optional
-        Where each channel's responses are kept (.npy) as soon as they are flown; a channel
-        found there is read instead of flown again, so an interrupted build resumes.
+        Where each channel's responses (and each flight, ``<stem>_plus``/``_minus``) are
+        kept (.npy) as soon as they are flown; what is found there is read instead of flown
+        again, so an interrupted build resumes.
     """
     amps = {**DEFAULT_AMPLITUDES, **(amplitudes or {})}
     bad = [c for c in inputs if c not in DEFAULT_AMPLITUDES]
@@ -169,17 +174,36 @@ def impulse_responses(make_sim, n_steps: int, inputs=CONTROL_INPUTS + GUST_INPUT
         if not (np.isfinite(eps) and eps > 0):
             raise ValueError(f"pulse amplitude of {name!r} must be > 0; got {eps}")
         todo.append((name, eps, path))
-    jobs = [(make_sim, name, sign * eps, n_steps, axes, origin, lead, width)
-            for name, eps, _ in todo for sign in (1.0, -1.0)]
-    if workers > 1 and len(jobs) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+    jobs, paths = [], []
+    for name, eps, path in todo:
+        for sign, tag in ((1.0, "plus"), (-1.0, "minus")):
+            jobs.append((make_sim, name, sign * eps, n_steps, axes, origin, lead, width))
+            paths.append(None if path is None else path.with_name(f"{path.stem}_{tag}.npy"))
+    runs = [None] * len(jobs)
+    for k, p in enumerate(paths):          # flights kept from an interrupted build
+        if p is not None and p.exists():
+            y = np.load(p)
+            runs[k] = y if y.shape == (n_steps + 1, len(OUTPUTS)) else None
+    left = [k for k in range(len(jobs)) if runs[k] is None]
 
-        with ProcessPoolExecutor(min(workers, len(jobs)),
+    def keep(k, y):
+        runs[k] = y
+        if paths[k] is not None:
+            paths[k].parent.mkdir(parents=True, exist_ok=True)
+            np.save(paths[k], y)
+
+    if workers > 1 and len(left) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(min(workers, len(left)),
                                  mp_context=multiprocessing.get_context("fork")) as pool:
-            runs = list(pool.map(_fly_star, jobs))
+            futures = {pool.submit(_fly_star, jobs[k]): k for k in left}
+            for f in as_completed(futures):
+                keep(futures[f], f.result())
     else:
-        runs = [_fly_star(job) for job in jobs]
+        for k in left:
+            keep(k, _fly_star(jobs[k]))
     for k, (name, eps, path) in enumerate(todo):
         flown[name] = (runs[2 * k] - runs[2 * k + 1]) / (2.0 * eps)
         if path is not None:

@@ -36,14 +36,17 @@ def test_make_dispatches_and_spaces_match(kwargs):
 
 
 def test_rewards_sum_and_info_keys(kwargs):
-    """Reward terms in info sum to the reward and carry the nonlinear env's info keys; still
-    air with zero action stays at trim (the linear model's state is the deviation)."""
+    """Reward terms in info sum to the reward and carry the nonlinear env's info keys; the
+    reset observation is the nonlinear env's (same trim) and still air with zero action
+    keeps it (the linear model's state is the deviation from trim)."""
     env = gym.make(ENV_ID, turbulence="none", fidelity="linear", **kwargs)
-    obs, info = env.reset(seed=0)
-    assert np.abs(obs).max() < 1e-6
+    obs0, info = env.reset(seed=0)
+    base = {k: v for k, v in kwargs.items() if k != "linear_options"}
+    ref, _ = gym.make(ENV_ID, turbulence="none", **base).reset(seed=0)
+    assert np.allclose(obs0, ref, atol=1e-5)
     for _ in range(5):
         obs, r, term, trunc, info = env.step(np.zeros(3, np.float32))
-    assert np.abs(obs).max() < 1e-6
+    assert np.allclose(obs, obs0, atol=1e-6)
     terms = [v for k, v in info.items() if k.startswith("reward_")]
     assert len(terms) == 6 and r == pytest.approx(sum(terms))
     for key in ("t", "termination_reason", "truncation_reason", "turbulence_seed",
@@ -75,8 +78,7 @@ def test_elevator_step_matches_the_nonlinear_env(kwargs):
     """A small elevator command (0.05 of authority) for 2 s in still air: the linear and the
     nonlinear envs' root OOP and pitch-rate observations agree within 5 % relative RMS
     (linear superposition of the identified pulse responses, docs/verification.md item 24)."""
-    base = dict(kwargs)
-    base.pop("linear_options")
+    base = {k: v for k, v in kwargs.items() if k != "linear_options"}
     lin = gym.make(ENV_ID, turbulence="none", fidelity="linear", **kwargs)
     nl = gym.make(ENV_ID, turbulence="none", **base)
     a = np.array([0.05, 0.0, 0.0], np.float32)
