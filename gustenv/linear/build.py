@@ -72,9 +72,20 @@ def linear_key(trim_key: str, settings: dict, modules=None) -> str:
 
 
 def _make_sim(cm, tr, dt, wake_panels, fsi_tol, wind):
-    """A trimmed simulation in still air plus ``wind`` for the pulse flights."""
+    """A trimmed simulation in still air plus ``wind`` for the pulse flights. ``cm`` may be a
+    preset name and ``tr`` a (airspeed, rho, gravity, disk) tuple: a worker process then
+    builds the model and reads the trim from the disk cache itself — arrays unpickled from
+    the parent arrive read-only and would make numba compile new specialisations of every
+    kernel (minutes of CPU per worker, measured)."""
     from gustenv.sim import Simulation
 
+    if isinstance(cm, str):
+        from gustenv.envs.cache import get_model, get_trim
+
+        cm = get_model(cm)
+        airspeed, rho, gravity, disk = tr
+        tr = get_trim(cm, airspeed=airspeed, rho=rho, gravity=gravity, dt=dt,
+                      wake_panels=wake_panels, disk=disk)
     return Simulation(cm, wind, dt=dt, airspeed=tr.airspeed, rho=tr.rho, gravity=tr.gravity,
                       wake_panels=wake_panels, trim_result=tr, fsi_tol=fsi_tol,
                       rate_limits=False)
@@ -169,7 +180,11 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
         except (OSError, ValueError, KeyError) as err:
             log.warning("ignoring unreadable linear model %s (%s)", path, err)
     start = time.perf_counter()
-    make_sim = functools.partial(_make_sim, cm, tr, dt, wake_panels, fsi_tol)
+    if workers > 1 and isinstance(model, str) and trim_result is None:
+        make_sim = functools.partial(_make_sim, model, (airspeed, rho, gravity, cache_dir),
+                                     dt, wake_panels, fsi_tol)
+    else:
+        make_sim = functools.partial(_make_sim, cm, tr, dt, wake_panels, fsi_tol)
     markov = impulse_responses(make_sim, n_steps, inputs=inputs, amplitudes=amps,
                                progress=progress, store=store, workers=workers)
     scale = np.array([amps[k] for k in inputs])

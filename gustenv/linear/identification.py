@@ -197,7 +197,7 @@ def impulse_responses(make_sim, n_steps: int, inputs=CONTROL_INPUTS + GUST_INPUT
         from concurrent.futures import ProcessPoolExecutor, as_completed
 
         with ProcessPoolExecutor(min(workers, len(left)),
-                                 mp_context=multiprocessing.get_context("fork")) as pool:
+                                 mp_context=multiprocessing.get_context("spawn")) as pool:
             futures = {pool.submit(_fly_star, jobs[k]): k for k in left}
             for f in as_completed(futures):
                 keep(futures[f], f.result())
