@@ -53,6 +53,8 @@ def main():
     p.add_argument("--steps", type=int, default=20000)
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--workers", type=int, default=1, help="processes for a cold build")
+    p.add_argument("--vertical-only", action="store_true",
+                   help="the model without the forward and lateral gust inputs")
     args = p.parse_args()
     import gymnasium as gym
 
@@ -66,8 +68,11 @@ def main():
             SMALL_LINEAR
     else:
         model, kw, lin_opts = "flexible", {}, {}
+    if args.vertical_only:
+        lin_opts = {**lin_opts, "inputs": SMALL_LINEAR["inputs"]}
     t0 = time.perf_counter()
     lin = linearise(model, workers=args.workers, **kw, **lin_opts)
+    env_model = model if isinstance(model, str) else model
     load = time.perf_counter() - t0
     rows = [("ROM build (recorded at build)", f"{lin.info['build_time']:.1f} s",
              f"{lin.info['aero_order']} balanced + 4 kinematic states "

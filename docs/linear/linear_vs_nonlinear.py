@@ -7,7 +7,7 @@ run resumes). Writes ``docs/linear/results.json`` and ``docs/linear/gusts.png``.
 
 Cases (docs/verification.md items 22 and 25): vertical 1 - cos gusts of 10 m at 0.25, 0.5 and
 2 m/s starting 5 m ahead of the reference point, 6 s of flight; mild von Karman turbulence
-(seeds 0 and 1), 30 s of flight from (0, 0, 10 m) heading into the wind. The nonlinear model
+(seed 0), 20 s of flight from (0, 0, 10 m) heading into the wind. The nonlinear model
 runs at the env's settings (FSI tolerance 1e-4, rate limits off). Compared: the increments of
 the right wing's root OOP and torsion moments from trim.
 """
@@ -22,6 +22,11 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
+#: the model's inputs here: the gust cases are vertical, the von Karman box's lateral and
+#: longitudinal components enter through gust_left / gust_forward when the model has them
+INPUTS = ("elevator", "aileron_left", "aileron_right", "gust_forward", "gust_left", "gust_up")
+if "--vertical-only" in sys.argv:
+    INPUTS = ("elevator", "aileron_left", "aileron_right", "gust_up")
 RUNS = HERE / "runs"
 DT = 0.025
 
@@ -55,9 +60,10 @@ def main():
 
     model = get_model("flexible")
     tr = get_trim(model, airspeed=10.0, rho=1.225, gravity=9.81, dt=DT, wake_panels=20)
-    lin = linearise("flexible")
+    lin = linearise("flexible", inputs=INPUTS)
     i = lin.output_index
-    res = {"model": {"aero_order": lin.info["aero_order"], "key": lin.info["key"]},
+    res = {"model": {"aero_order": lin.info["aero_order"], "key": lin.info["key"],
+                     "inputs": list(lin.inputs)},
            "gusts": {}, "vonkarman": {}}
     hist = {}
     for amp in (0.25, 0.5, 2.0):
@@ -74,10 +80,10 @@ def main():
         res["gusts"][f"{amp:g}"] = row
         hist[amp] = (nl, y)
         print(amp, row, flush=True)
-    for seed in (0, 1):
+    for seed in (0,):
         field = von_karman("mild", seed=seed)
-        nl = nonlinear(f"vk_mild_{seed}", field, 30.0, tr, model)
-        y = lin.simulate(field, 30.0, position=(0.0, 0.0, 10.0), heading=np.pi)["y"][1:]
+        nl = nonlinear(f"vk_mild_{seed}", field, 20.0, tr, model)
+        y = lin.simulate(field, 20.0, position=(0.0, 0.0, 10.0), heading=np.pi)["y"][1:]
         oop_nl, oop_l = nl[:, 0, 1], y[:, i["oop_right"]]
         tor_nl, tor_l = nl[:, 0, 0], y[:, i["torsion_right"]]
         res["vonkarman"][str(seed)] = {

@@ -20,15 +20,19 @@ HERE = Path(__file__).resolve().parent
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--vertical-only", action="store_true",
+                   help="controls and the vertical gust only (4 of the 6 inputs)")
     args = p.parse_args()
-    from gustenv.linear import linearise
+    from gustenv.linear import INPUTS, linearise
 
-    lin = linearise("flexible", workers=args.workers, progress=print)
+    inputs = ("elevator", "aileron_left", "aileron_right", "gust_up") \
+        if args.vertical_only else INPUTS
+    lin = linearise("flexible", workers=args.workers, progress=print, inputs=inputs)
     lin.save(HERE / "hale_flexible_rom.npz")
     info = lin.info
     lines = ["# Modes of the linear flexible-HALE model", "",
              f"Made by `python docs/linear/make_rom.py` (model key `{info['key'][:16]}`): "
-             f"{info['aero_order']} balanced states (full ERA model {info['full_order']}) "
+             f"inputs {', '.join(lin.inputs)}; {info['aero_order']} balanced states (full ERA model {info['full_order']}) "
              f"+ 4 kinematic integrators, Hankel bound {info['error_bound']:.3g} "
              f"(scaled), built in {info['build_time']:.0f} s.", "",
              "| mode | frequency [Hz] | damping ratio | period [s] | time constant [s] |",

@@ -27,6 +27,7 @@ import numpy as np
 from gustenv.envs.hale_env import HALEEnv, _wrap
 from gustenv.errors import FieldBoundsError
 from gustenv.linear import linearise
+from gustenv.linear._kernels import advance
 from gustenv.linear.channels import GUST_INPUTS, flight_axes
 
 __all__ = ["LinearHALEEnv"]
@@ -121,6 +122,7 @@ class LinearHALEEnv(HALEEnv):
         self.position = {c: self._centre[c] for c in self.channels}
         self._pos = self._centres.copy()
         self.x = np.zeros(self.linear.order)
+        self._x_next = np.zeros(self.linear.order)
         self.y = np.zeros(len(self.linear.outputs))
         self.t = 0.0
         self.steps = 0
@@ -158,8 +160,8 @@ class LinearHALEEnv(HALEEnv):
                 break
             u[self._u_rows] = self._pos - self._centres
             u[self._g_rows] = g
-            self.x = self._A @ self.x + self._B @ u
-            self.y = self._C @ self.x
+            advance(self._A, self._B, self._C, self.x, u, self._x_next, self.y)
+            self.x, self._x_next = self._x_next, self.x
             self.t += self.dt
             d = self.y[self._loads_rows] / self._load_scale2
             sq += 0.5 * (d[:3] ** 2 + d[3:] ** 2)
@@ -215,7 +217,7 @@ class LinearHALEEnv(HALEEnv):
 
     def _gust(self) -> np.ndarray:
         p = self._reference_position() + self._lead
-        return self._gust_axes @ (self.wind.velocity(p[None], self.t)[0] - self._w0)
+        return self._gust_axes @ (self.wind.velocity(p.reshape(1, 3), self.t)[0] - self._w0)
 
     def _root_loads(self) -> np.ndarray:
         return self._trim_loads + self.y[self._loads_rows].reshape(2, 3)

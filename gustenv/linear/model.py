@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gustenv._atomic import atomic_path
+from gustenv.linear._kernels import advance
 from gustenv.linear.channels import (CONTROL_INPUTS, GUST_INPUTS, KINEMATIC, flight_axes)
 from gustenv.wind import WindField
 
@@ -165,8 +166,11 @@ class LinearModel:
         lead point at the step's start [m/s] (dict or array in ``self.gusts`` order: forward,
         left, up); returns the outputs at the step's end (deviations from trim)."""
         vec = self._input(u, gust)
-        self.x = self.A @ self.x + self.B @ vec
-        return self.C @ self.x
+        y = np.empty(self.C.shape[0])
+        x = np.empty(self.order)
+        advance(self.A, self.B, self.C, self.x, vec, x, y)
+        self.x = x
+        return y
 
     def output(self) -> np.ndarray:
         """Outputs now (deviations from trim), without feed-through."""

@@ -166,8 +166,9 @@ def era(Y: np.ndarray, *, order: int | None = None, rtol: float = 1e-3,
     if check_stable and automatic:
         # the largest order within the bound whose realisation is stable: the spurious modes
         # ERA fits to noise and to truncated slow responses come with the small sigma_i
+        # (lowered by 5 % at a time: each try is an n x n eigenvalue problem)
         while n > 1 and np.abs(np.linalg.eigvals(A)).max() > 1.0 + stability_tol:
-            n -= 1
+            n = max(1, min(n - 1, int(0.95 * n)))
             A, B, C = realise(n)
     if check_stable:
         globals()["check_stable"](A, stability_tol, dt)
