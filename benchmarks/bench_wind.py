@@ -4,12 +4,20 @@ Run: ``python benchmarks/bench_wind.py`` (about a minute). Prints a markdown tab
 Targets: Kaimal 32 x 32 x 3, 250 s at 0.25 s, coherence on u <= 0.5 s (TurbSim 8.5-10.7 CPU-s),
 coherence on all three <= 1 s (TurbSim 32 s); >= 2 million trilinear lookups per second from
 a 4D field (SHARPy's reader ~2,000).
+
+``python benchmarks/bench_wind.py mann`` (issue 18; about 10 minutes, Mann.rs' large box alone
+takes 2.5 min): Mann boxes 4096 x 32 x 32 <= 2 s and 8192 x 64 x 64 <= 30 s on one core within
+4 GB, stencil included, >= 10x Mann.rs single-threaded (``parallel=False``) on the same boxes
+(L = 5.6 m, Gamma = 3.9, 1 m spacing, aperiodic y and z: Mann.rs' default). Ours: median of
+3 runs, the process's peak memory; Mann.rs: one run (stencil + one box). On a loaded machine
+compare the CPU seconds.
 """
 
 from __future__ import annotations
 
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -58,5 +66,58 @@ def main():
     print(table(rows, ["case", "median", "other"]))
 
 
+MANN_BOXES = ((4096, 32, 32), (8192, 64, 64))
+
+
+def _mann_box(shape, seed=1):
+    """The public call: a GridField with the mean wind, sigma_u scaled to the case."""
+    from gustenv.wind import mann
+
+    return mann("regular", L=5.6, gamma=3.9, shape=shape, spacing=(1.0, 1.0, 1.0), seed=seed)
+
+
+def _mannrs_box(shape):
+    import mannrs
+
+    nx, ny, nz = shape
+    t0, c0 = time.perf_counter(), time.process_time()
+    st = mannrs.Stencil(L=5.6, gamma=3.9, Lx=float(nx), Ly=float(ny), Lz=float(nz), Nx=nx, Ny=ny,
+                        Nz=nz).build(parallel=False)
+    t1, c1 = time.perf_counter(), time.process_time()
+    st.turbulence(1.0, 1, parallel=False)
+    t2, c2 = time.perf_counter(), time.process_time()
+    return (t2 - t0, c2 - c0), (t1 - t0, c1 - c0)
+
+
+def main_mann():
+    import resource
+
+    rows = []
+    _mann_box((512, 16, 16))                    # numba compile / cache load
+    for shape, warmup in zip(MANN_BOXES, (1, 0)):
+        wall, cpu = median_time(lambda: _mann_box(shape), repeat=3, warmup=warmup)
+        # process peak so far (the largest box yet), Python + numba + scipy included
+        mem = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
+        label = " x ".join(map(str, shape))
+        rows.append([f"Mann {label}, gustenv (stencil + box)", f"{wall:.2f} s",
+                     f"{cpu:.2f} CPU-s, process peak {mem:.2f} GB"])
+        print(" | ".join(rows[-1]), flush=True)
+    for shape, ours in zip(MANN_BOXES, rows[:]):
+        label = " x ".join(map(str, shape))
+        cpu = float(ours[2].split()[0])
+        try:
+            (w_all, c_all), (w_st, c_st) = _mannrs_box(shape)
+        except ImportError:
+            rows.append([f"Mann {label}, Mann.rs parallel=False", "not installed", ""])
+            continue
+        rows.append([f"Mann {label}, Mann.rs parallel=False (stencil + box), one run",
+                     f"{w_all:.1f} s", f"{c_all:.1f} CPU-s (stencil {c_st:.1f}); "
+                     f"{c_all / cpu:.1f}x our CPU time"])
+        print(" | ".join(rows[-1]), flush=True)
+    load = ", ".join(f"{v:.1f}" for v in __import__("os").getloadavg())
+    print(f"Machine: {machine()} (one thread); load average at the end {load}\n")
+    print(table(rows, ["case", "median wall", "other"]))
+
+
 if __name__ == "__main__":
-    main()
+    main_mann() if sys.argv[1:] == ["mann"] else main()

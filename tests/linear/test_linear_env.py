@@ -77,7 +77,7 @@ def test_same_seed_same_episode(kwargs):
 def test_elevator_step_matches_the_nonlinear_env(kwargs):
     """A small elevator command (0.05 of authority) for 2 s in still air: the linear and the
     nonlinear envs' root OOP and pitch-rate observations agree within 5 % relative RMS
-    (linear superposition of the identified pulse responses, docs/verification.md item 24)."""
+    (linear superposition of the identified pulse responses, docs/verification.md item 32)."""
     base = {k: v for k, v in kwargs.items() if k != "linear_options"}
     lin = gym.make(ENV_ID, turbulence="none", fidelity="linear", **kwargs)
     nl = gym.make(ENV_ID, turbulence="none", **base)

@@ -1,4 +1,5 @@
-"""ERA / balanced truncation on systems with known answers (no flight solver involved)."""
+"""ERA / balanced truncation on systems with known answers (docs/verification.md item 31;
+no flight solver involved)."""
 
 import numpy as np
 import pytest

@@ -1,5 +1,5 @@
 """The linear model of the small HALE against its nonlinear model (docs/verification.md
-item 24), and the bad-input errors of ``linearise``."""
+item 32), and the bad-input errors of ``linearise``."""
 
 import dataclasses
 
@@ -21,7 +21,7 @@ def _rel_rms(lin, ref):
 def test_small_gust_matches_the_nonlinear_model(small_model, small_trim, small_linear):
     """A 0.25 m/s, 20 m 1 - cos vertical gust: root OOP increment of the linear model within
     3 % relative RMS of the nonlinear coupled model's (FSI tolerance 1e-6) over 5 s, torsion
-    within 8 % (docs/verification.md item 24). The linear model never saw a 1 - cos gust: it
+    within 8 % (docs/verification.md item 32). The linear model never saw a 1 - cos gust: it
     superposes pulse responses of the gust lead point, the gust linearly interpolated between
     samples U dt = 1 m apart at this test's dt = 0.1 s; the torsion, driven by the chordwise
     distribution of the gust over the 1 m chord, feels that sampling most (5.8 % measured)."""
