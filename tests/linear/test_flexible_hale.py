@@ -1,6 +1,6 @@
 """The committed linear model of the flexible HALE (``docs/linear/hale_flexible_rom.npz``,
 made by ``docs/linear/make_rom.py``) against fresh nonlinear flights (docs/verification.md
-item 22). Slow: each nonlinear flight is 6-20 s of the default HALE."""
+item 30). Slow: each nonlinear flight is 6-20 s of the default HALE."""
 
 from pathlib import Path
 
