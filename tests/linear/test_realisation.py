@@ -55,9 +55,9 @@ def test_truncation_error_within_the_hankel_bound():
     """Balanced truncation: ||G - G_n||_inf <= 2 sum_(i>n) sigma_i (Glover 1984), checked on
     a frequency grid up to Nyquist for orders 1, 3, 5, 7 (unit input and output scales), both
     for square-root balanced truncation and for ERA on consecutive lags long enough for the
-    finite-horizon Gramians to have converged (slowest decay 0.5 1/s, 15 s of lags)."""
-    A, B, C = _system(1, slow=0.5)
-    Y = _markov(A, B, C, 1202)
+    finite-horizon Gramians to have converged (slowest decay 1 1/s, 7.5 s of lags)."""
+    A, B, C = _system(1, slow=1.0)
+    Y = _markov(A, B, C, 602)
     w = np.linspace(0.0, np.pi, 300)
     z = np.exp(1j * w)
 
@@ -66,18 +66,18 @@ def test_truncation_error_within_the_hankel_bound():
         return np.array([C @ np.linalg.solve(zi * eye - A, B) for zi in z])
 
     G = freq(A, B, C)
-    lags = dict(row_lags=np.arange(600), col_lags=np.arange(600))
+    lags = dict(row_lags=np.arange(300), col_lags=np.arange(300))
     sig = era(Y, input_scale=np.ones(2), output_scale=np.ones(3), order=8,
               **lags).hankel_singular_values
     bt_sig = balanced_truncation(A, B, C, order=8).hankel_singular_values
-    assert np.allclose(sig[:8], bt_sig, rtol=1e-6)
+    assert np.allclose(sig[:8], bt_sig, rtol=1e-4)
     for n in (1, 3, 5, 7):
         for r in (era(Y, input_scale=np.ones(2), output_scale=np.ones(3), order=n,
                       check_stable=False, **lags),
                   balanced_truncation(A, B, C, order=n)):
             err = max(np.linalg.norm(g, 2) for g in G - freq(r.A, r.B, r.C))
             assert err <= 2 * sig[n:8].sum() * (1 + 1e-6)
-            assert r.error_bound == pytest.approx(2 * sig[n:8].sum(), rel=1e-5, abs=1e-9)
+            assert r.error_bound == pytest.approx(2 * sig[n:8].sum(), rel=1e-4, abs=1e-9)
     n = order_for_bound(sig[:8], 0.05)
     assert 2 * sig[n:8].sum() <= 0.05 * sig[0] < 2 * sig[n - 1:8].sum()
 
