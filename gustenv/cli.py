@@ -9,7 +9,9 @@
 ``gustenv fly --aircraft flexible --wind vonkarman --case regular --duration 120 -o run.h5``
     trim, then fly open loop through turbulence, recording time histories;
 ``gustenv rollout --turbulence les --case regular --controller none --episodes 3 -o runs/``
-    episodes of the Gymnasium env (open loop or a baseline controller), recorded.
+    episodes of the Gymnasium env (open loop or a baseline controller), recorded;
+``gustenv reproduce --quick -o q``
+    the seed paper's matrix, figures and claims report (``--quick``: a smoke run).
 """
 
 from __future__ import annotations
@@ -220,6 +222,9 @@ def build_parser() -> argparse.ArgumentParser:
     from gustenv.envs.rollout import add_rollout_command
 
     add_rollout_command(sub)
+    from gustenv.reproduce.command import add_reproduce_command
+
+    add_reproduce_command(sub)
     return parser
 
 
