@@ -65,10 +65,13 @@ class Plan:
 
 def make_plan(root, *, quick: bool = False, cases: str | None = None,
               aircraft: str | None = None, les_fields: str | None = None,
-              stiff_all: bool = False, command: str = "") -> Plan:
+              stiff_all: bool = False, command: str = "",
+              settings: Settings | None = None) -> Plan:
     """Check every input and resolve the tasks (unknown names, missing or unreadable LES
-    files raise ValueError here, before anything runs)."""
-    settings = Settings.quick_run() if quick else Settings()
+    files raise ValueError here, before anything runs). ``settings`` overrides the full or
+    quick defaults (e.g. shorter flights)."""
+    if settings is None:
+        settings = Settings.quick_run() if quick else Settings()
     if quick and cases is None:
         cases = "L11,L23,L31,K*,VK*"
     chosen = select_cases(cases)
