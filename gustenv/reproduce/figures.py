@@ -120,7 +120,8 @@ def fig09_spanwise(res, path, case="L23"):
     ax[0].set(title=f"{case} trajectory", xlabel="x - x0 [m]", ylabel="y - y0 [m]")
     for w, (name, sign) in enumerate((("right", 1), ("left", -1))):
         y = sign * -span[w]                                   # right wing at negative y_A
-        width = np.gradient(span[w])
+        width = np.gradient(span[w])          # tributary width of each station [m]
+        width[[0, -1]] *= 0.5
         for a, q, unit in ((ax[1], speed, "|U_inf| [m/s]"), (ax[2], lift / width, "lift [N/m]")):
             m, s = q[:, w].mean(axis=0), q[:, w].std(axis=0)
             a.plot(y, m, color="k" if w == 0 else "tab:red", label=f"{name} wing")

@@ -86,7 +86,9 @@ def wind_statistics(plan, z_ref: float = 10.0, max_snapshots: int = 60) -> dict:
                 f, p = signal.welch(x - x.mean(), fs=fs, nperseg=nper)
             psd.append(p)
         uk = u[:, k]
-        out[(source, case)] = {"z": z, "U": U, "sigma_u": su, "z10": float(z[k]),
+        if z.size == 1:          # uniform in z (von Karman): the same value at every height
+            z, U, su = np.array([1.0, 50.0]), np.repeat(U, 2), np.repeat(su, 2)
+        out[(source, case)] = {"z": z, "U": U, "sigma_u": su, "z10": float(fld.z[k]),
                                "U10": float(uk.mean()), "TI10": float(uk.std() / uk.mean()),
                                "psd": (f, np.array(psd)), "grid": fld.shape,
                                "extent": fld.extent}

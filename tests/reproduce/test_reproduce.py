@@ -1,6 +1,5 @@
 """`gustenv reproduce`: plans, bad input, keyed resumable stages, determinism (issue 19)."""
 
-import dataclasses
 import os
 
 import h5py
@@ -112,3 +111,33 @@ def test_quick_command_writes_every_figure_table_and_the_report(tmp_path):
         assert (out / "tables" / f"{name}.csv").stat().st_size > 50
     figs = sorted(p.name for p in (out / "figures").glob("*.png"))
     assert len(figs) == 11, figs
+
+
+@pytest.mark.mpi
+def test_mpi_ranks_write_the_serial_wind_files(tmp_path):
+    """`mpiexec -n 2 gustenv reproduce --mpi --stage wind` (the three von Kármán boxes of
+    --quick spread over two ranks) writes files whose data equal the serial run's."""
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    pytest.importorskip("mpi4py")
+    mpiexec = shutil.which("mpiexec")
+    if mpiexec is None:
+        pytest.skip("mpiexec not on PATH (install the [mpi] extra)")
+    repo = Path(__file__).resolve().parents[2]
+    env = dict(os.environ, PYTHONPATH=str(repo) + os.pathsep + os.environ.get("PYTHONPATH", ""))
+    args = ["-q", "reproduce", "--quick", "--cases", "VK*", "--aircraft", "flexible",
+            "--stage", "wind"]
+    subprocess.run([mpiexec, "-n", "2", sys.executable, "-m", "gustenv.cli", *args, "-o",
+                    str(tmp_path / "mpi"), "--mpi"], check=True, timeout=600, env=env)
+    assert main([*args, "-o", str(tmp_path / "serial")]) == 0
+    files = sorted((tmp_path / "serial" / "wind").glob("*.h5"))
+    assert len(files) == 3
+    for p in files:
+        d1, a1 = _datasets(p)
+        d2, a2 = _datasets(tmp_path / "mpi" / "wind" / p.name)
+        for k in d1:
+            np.testing.assert_array_equal(d1[k], d2[k])
+        assert a1["key"] == a2["key"]
