@@ -495,8 +495,10 @@ def _difference_58(kind):
                 vals[c] = a.std() / b.std() - 1
             elif kind == "extent":
                 vals[c] = np.ptp(a) / np.ptp(b) - 1
-            else:          # peak |OOP|
+            elif kind == "peak":          # peak |OOP|, the moment's magnitude
                 vals[c] = np.abs(a).max() / np.abs(b).max() - 1
+            else:                         # peak |OOP - mean|, the largest excursion
+                vals[c] = np.abs(a - a.mean()).max() / np.abs(b - b.mean()).max() - 1
         if not vals:
             raise NotComparable("needs LES and von Kármán flights of one TI case")
         pooled = float(np.mean(list(vals.values())))
@@ -600,6 +602,9 @@ CLAIMS: tuple = (
           _difference_58("extent")),
     Claim("diff58-peak", "abstract", "58 % LES vs von Kármán difference in wing-root bending "
           "(candidate: peak |OOP| ratio - 1)", "reproduced if 58 +- 15 %", _difference_58("peak")),
+    Claim("diff58-excursion", "abstract", "58 % LES vs von Kármán difference in wing-root "
+          "bending (candidate: largest |OOP - mean| ratio - 1)", "reproduced if 58 +- 15 %",
+          _difference_58("excursion")),
 )
 
 

@@ -51,6 +51,10 @@ def fig02_profiles(wind_stats: dict, path):
                 continue
             ax[0, j].plot(st["U"], st["z"], label=label, color=COLOURS[s])
             ax[1, j].plot(100 * st["sigma_u"] / st["U"], st["z"], color=COLOURS[s])
+        from gustenv.wind import CASES
+
+        ax[0, j].plot(CASES[c].U10, 10.0, "kx", label="paper U10, TI at 10 m")
+        ax[1, j].plot(100 * CASES[c].TI, 10.0, "kx")
         ax[0, j].set(title=c, xlabel="mean U [m/s]")
         ax[1, j].set(xlabel="TI = sigma_u / U [%]")
     ax[0, 0].set_ylabel("z [m]")

@@ -90,7 +90,8 @@ class LesSource:
         return self.field_path.parent / "gustenv_reproduce.json"
 
     def config_key(self) -> str:
-        return task_key({"kind": "les", "config": self.config.to_dict()})
+        cfg = {k: v for k, v in self.config.to_dict().items() if k != "output.directory"}
+        return task_key({"kind": "les", "config": cfg})
 
     def ready(self) -> bool:
         """Given, or made with this config (its key beside the field)."""

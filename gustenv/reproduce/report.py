@@ -96,18 +96,17 @@ def wind_statistics(plan, z_ref: float = 10.0, max_snapshots: int = 60) -> dict:
 
 
 # ---------------------------------------------------------------------------- modes
-def mode_frequencies(aircraft, n_modes: int = 14) -> dict:
-    """aircraft -> in-vacuo free-free elastic frequencies [Hz] about its trim (rigid-body
-    modes, |f| < 0.05 Hz, dropped)."""
-    from gustenv.envs.cache import get_model, get_trim
+def mode_frequencies(aircraft, n_modes: int = 16) -> dict:
+    """aircraft -> in-vacuo free-free elastic frequencies [Hz] of the undeformed structure
+    (the six rigid-body modes, |f| < 0.05 Hz, dropped). The deformed trim state alone is not
+    an equilibrium without its loads, so its tangent is not used here."""
+    from gustenv.envs.cache import get_model
     from gustenv.structure import modal_analysis
 
     out = {}
     for a in aircraft:
         model = get_model(a)
-        trim = get_trim(model, airspeed=FLIGHT.airspeed, rho=1.225, gravity=9.81,
-                        dt=FLIGHT.dt, wake_panels=20)
-        res = modal_analysis(model.beam, n_modes, state=trim.state)
+        res = modal_analysis(model.beam, n_modes)
         f = res.frequencies / (2 * np.pi)
         out[a] = [float(v) for v in f if v > 0.05]
     return out
@@ -330,6 +329,9 @@ def write_report(plan, wall: float = float("nan")) -> Path:
 
 def _deviations(plan, ws, modes, res) -> list:
     L = []
+    L.append("- **Trim loads.** Our flexible trim has torsion ~10 N m where the paper says "
+             "3.5 (SHARPy on the same table-2 model: +10.0 N m), so the mean-torsion claim is "
+             "a model-data difference, not a turbulence one.")
     L.append("- **Model data.** The flexible and stiff presets are the paper's table 2 "
              "(`gustenv.aircraft.hale`); the paper's quoted trim loads (OOP -1700, IP 370 N m) "
              "match SHARPy's `sharpy` preset (OOP -1722, element-centre IP 492 N m) better "
@@ -342,7 +344,8 @@ def _deviations(plan, ws, modes, res) -> list:
              "370 N m is. Both are in loads.csv and in the mean-ip claims.")
     fm = modes.get("flexible", [])
     L.append("- **Mode frequencies.** Paper: modes I 0.4, II 1.3, V 3.92 Hz. Ours (in-vacuo "
-             "free-free elastic modes about the trim, `tables/modes.csv`): flexible "
+             "free-free elastic modes of the undeformed structure, `tables/modes.csv`; SHARPy "
+             "on the same model: 0.69, 2.65, 3.18, 3.90 Hz): flexible "
              + ", ".join(f"{f:.2f}" for f in fm[:8]) + " Hz; the flight PSD peaks are in "
              "psd_peaks.csv. In-vacuo modes are not the aeroelastic ones the paper names.")
     for (s, c), st in sorted(ws.items()):
