@@ -20,8 +20,9 @@ import numpy as np
 
 from gustenv.wind import CASES
 
-__all__ = ["PaperCase", "MATRIX", "FLIGHT", "SEEDS", "AIRCRAFT", "Y_OFFSETS", "SOURCES",
-           "select_cases", "select_aircraft", "paper_case"]
+__all__ = ["PaperCase", "MATRIX", "FLIGHT", "FlightConditions", "SEEDS", "AIRCRAFT",
+           "Y_OFFSETS", "SOURCES", "CASES_TI", "select_cases", "select_aircraft", "paper_case",
+           "flies"]
 
 SOURCES = ("les", "kaimal", "vonkarman")
 """Turbulence sources of the matrix, in the paper's order of figures (LES, Kaimal, von Kármán)."""
@@ -154,5 +155,3 @@ def flies(case: PaperCase, aircraft: str, stiff_all: bool = False) -> bool:
 
 CASES_TI = {name: (c.U10, 100 * c.TI) for name, c in CASES.items()}
 """case -> the paper's (U10 [m/s], TI [%]) of table 1."""
-
-__all__ += ["CASES_TI", "flies", "FlightConditions"]

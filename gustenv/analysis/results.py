@@ -22,7 +22,7 @@ from gustenv.analysis.statistics import LoadEnvelope, load_envelope, load_psd
 
 __all__ = ["RunData", "Results", "load_run", "pooled_envelope", "envelope_extents",
            "dimensional_increment_pdf", "band_power", "psd_peak", "LOADS",
-           "incident_speed", "spectral_slope"]
+           "incident_speed", "spectral_slope", "mean_psd"]
 
 LOADS = ("torsion", "OOP", "IP")
 """Names of the root-load components, in the recorder's order."""
@@ -222,6 +222,4 @@ def mean_psd(runs, name: str, segment: float = 30.0):
     n = min(s[0].size for s in spectra)
     return spectra[0][0][:n], np.mean([s[1][:n] for s in spectra], axis=0)
 
-
-__all__ += ["mean_psd"]
 

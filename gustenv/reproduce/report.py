@@ -91,6 +91,7 @@ def wind_statistics(plan, z_ref: float = 10.0, max_snapshots: int = 60) -> dict:
         out[(source, case)] = {"z": z, "U": U, "sigma_u": su, "z10": float(fld.z[k]),
                                "U10": float(uk.mean()), "TI10": float(uk.std() / uk.mean()),
                                "psd": (f, np.array(psd)), "grid": fld.shape,
+                               "spinup": float(fld.attrs.get("time_offset", np.nan)),
                                "extent": fld.extent}
     return out
 
@@ -353,10 +354,13 @@ def _deviations(plan, ws, modes, res) -> list:
             continue
         nt, nz, ny, nx = st["grid"]
         (x0, x1), (y0, y1), (z0, z1) = st["extent"]
-        L.append(f"- **LES {c}.** Field {nx} x {ny} x {nz} points over {x1 - x0:.0f} x "
+        small = nx * ny < 1024 * 512
+        L.append(f"- **LES {c}{' — NOT the paper' + chr(39) + 's LES' if small else ''}.** "
+                 f"Field {nx} x {ny} x {nz} points over {x1 - x0:.0f} x "
                  f"{y1 - y0:.0f} m, z up to {z1:.0f} m, {nt} snapshots; at {st['z10']:.1f} m "
-                 f"U = {st['U10']:.2f} m/s, TI = {100 * st['TI10']:.1f} % (paper 1024 x 512 x "
-                 "513 over 1000 x 500 x 500 m, 50 turnovers of spin-up).")
+                 f"U = {st['U10']:.2f} m/s, TI = {100 * st['TI10']:.1f} %; spin-up "
+                 f"{st['spinup']:.0f} s (paper: 1024 x 512 x 513 over 1000 x 500 x 500 m, "
+                 "50 turnovers of spin-up, about 2e5 s).")
     for s in plan.les:
         L.append(f"- LES source {s.case}: {s.describe()}.")
     L.append(f"- **Seeds.** Kaimal and von Kármán realisations use seeds {SEEDS}; one "
