@@ -239,8 +239,17 @@ def run_flight_task(task: FlightTask, root) -> dict:
 
     A ConvergenceError or a wind-field failure (leaving the field) ends the flight: the
     record so far is saved with ``status = "failed"`` and the error, step and residuals.
-    Returns the run's record (also written beside it as JSON).
+    Returns the run's record (also written beside it as JSON). BLAS is held to one thread
+    for the whole flight (set-up included), so a flight in the calling process and one in a
+    single-threaded worker give the same bits.
     """
+    from gustenv._threads import single_threaded_blas
+
+    with single_threaded_blas():
+        return _fly(task, root)
+
+
+def _fly(task: FlightTask, root) -> dict:
     from gustenv.envs.cache import get_model, get_trim
     from gustenv.sim import Recorder, Simulation
     from gustenv.wind import open_field
