@@ -245,7 +245,8 @@ def fig_psds(res, path, modes_hz=(), aircraft=("flexible",), by="model"):
                     tag = f"{label} {c}" if by == "model" else f"{a} {c}"
                     ax[k].loglog(f[1:], p[1:], ls, color=colour, lw=0.9, label=tag)
         for fm in modes_hz:
-            ax[k].axvline(fm, color="grey", lw=0.6, alpha=0.6)
+            if fm < 20.0:            # the Nyquist frequency at dt = 0.025 s
+                ax[k].axvline(fm, color="grey", lw=0.6, alpha=0.6)
         for fm in (0.4, 1.3, 3.92):
             ax[k].axvline(fm, color="k", lw=0.6, ls=":")
         ax[k].set(title=f"{name} (grey: our modes, dotted: paper's 0.4/1.3/3.92 Hz)",
