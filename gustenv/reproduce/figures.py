@@ -31,6 +31,11 @@ def _plt():
     return plt
 
 
+def _legend(ax, **kw) -> None:
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(**kw)
+
+
 def _save(fig, path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=DPI)
@@ -59,7 +64,7 @@ def fig02_profiles(wind_stats: dict, path):
         ax[1, j].set(xlabel="TI = sigma_u / U [%]")
     ax[0, 0].set_ylabel("z [m]")
     ax[1, 0].set_ylabel("z [m]")
-    ax[0, 0].legend(fontsize=8)
+    _legend(ax[0, 0], fontsize=8)
     return _save(fig, path)
 
 
@@ -81,7 +86,7 @@ def fig03_spectra(wind_stats: dict, path):
             ax[i, k].set(title=f"{c}: {comp}'", ylabel="PSD [m^2/s^2/Hz]")
     for k in range(3):
         ax[2, k].set_xlabel("f [Hz] (time series at a fixed point)")
-    ax[0, 0].legend(fontsize=8)
+    _legend(ax[0, 0], fontsize=8)
     return _save(fig, path)
 
 
@@ -104,7 +109,7 @@ def fig08_trajectories(res, path):
         ax[0, j].set(title=f"{c} (start at x = 0, y = Y)", xlabel="x - x0 [m] (wind along +x)",
                      ylabel="y - y_centre [m]")
         ax[1, j].set(xlabel="t [s]", ylabel="altitude z [m]")
-        ax[0, j].legend(fontsize=6, ncol=2)
+        _legend(ax[0, j], fontsize=6, ncol=2)
     return _save(fig, path)
 
 
@@ -133,7 +138,7 @@ def fig09_spanwise(res, path, case="L23"):
             a.set(xlabel="y_A [m] (left wing positive)", ylabel=unit)
     ax[1].set_title("time mean +- std of incident wind speed")
     ax[2].set_title("time mean +- std of sectional lift")
-    ax[2].legend(fontsize=8)
+    _legend(ax[2], fontsize=8)
     return _save(fig, path)
 
 
@@ -156,7 +161,7 @@ def fig10_histories(res, path, case="regular"):
     for k, name in enumerate(LOADS):
         ax[k].set(ylabel=f"{name} [N m]")
     ax[2].set_xlabel("t [s]")
-    ax[0].legend(fontsize=8)
+    _legend(ax[0], fontsize=8)
     return _save(fig, path)
 
 
@@ -181,7 +186,7 @@ def fig_envelopes(res, path, b="OOP", aircraft=("flexible",)):
                 tag = label if len(aircraft) == 1 else f"{label} {a}"
                 ax[j].plot(v[:, 0], v[:, 1], ls, color=COLOURS[s], label=tag)
         ax[j].set(title=c, xlabel="torsion [N m]", ylabel=f"{b} [N m]")
-        ax[j].legend(fontsize=7)
+        _legend(ax[j], fontsize=7)
     if not drawn:
         _plt().close(fig)
         return None
@@ -217,7 +222,7 @@ def fig13_pdfs(res, path):
     if not drawn:
         _plt().close(fig)
         return None
-    ax[0, 0].legend(fontsize=7, title="dots: data, lines: Gaussian", title_fontsize=7)
+    _legend(ax[0, 0], fontsize=7, title="dots: data, lines: Gaussian", title_fontsize=7)
     return _save(fig, path)
 
 
@@ -255,7 +260,7 @@ def fig_psds(res, path, modes_hz=(), aircraft=("flexible",), by="model"):
     if not drawn:
         _plt().close(fig)
         return None
-    ax[0].legend(fontsize=6, ncol=2)
+    _legend(ax[0], fontsize=6, ncol=2)
     return _save(fig, path)
 
 

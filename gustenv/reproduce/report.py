@@ -225,6 +225,11 @@ def analyse(plan) -> dict:
 
 
 # ---------------------------------------------------------------------------- report
+def _cell(text) -> str:
+    """Text safe inside a markdown table cell (``|`` escaped)."""
+    return str(text).replace("|", "\\|")
+
+
 def _commit() -> str:
     try:
         here = Path(gustenv.__file__).resolve().parent
@@ -296,8 +301,8 @@ def write_report(plan, wall: float = float("nan")) -> Path:
     for c, f in findings:
         counts[f.verdict] = counts.get(f.verdict, 0) + 1
         note = c.rule + (f"; {f.note}" if f.note else "")
-        L.append(f"| {c.id} | {c.where} | {c.statement} | {f.ours} | **{f.verdict}** | "
-                 f"{note} |")
+        cells = [_cell(x) for x in (c.id, c.where, c.statement, f.ours)]
+        L.append("| " + " | ".join(cells) + f" | **{f.verdict}** | {_cell(note)} |")
     L += ["", "Verdicts: " + ", ".join(f"{v} {n}" for v, n in counts.items()) + ".", ""]
     L += ["## Flights", ""]
     L.append("| case | aircraft | status | t_end [s] | wall [s] | s/step | mean FSI | how it "
@@ -309,7 +314,7 @@ def write_report(plan, wall: float = float("nan")) -> Path:
             L.append(f"| {t.case.name} | {t.aircraft} | not flown | | | | | |")
             continue
         ended = "completed" if r["status"] == "completed" else (
-            f"step {r.get('failed_step')}: {r.get('error', '')[:140]}")
+            f"step {r.get('failed_step')}: {_cell(r.get('error', '')[:140])}")
         L.append(f"| {t.case.name} | {t.aircraft} | {r['status']} | {r['t_end']:.2f} | "
                  f"{r['wall_s']:.0f} | {r['s_per_step']:.3f} | {r['mean_fsi']:.2f} | {ended} |")
     L += ["", "## Deviations from the paper", ""]
