@@ -114,6 +114,16 @@ def mode_frequencies(aircraft, n_modes: int = 16) -> dict:
 
 
 # ---------------------------------------------------------------------------- analyse
+def plan_results(plan) -> Results:
+    """The plan's flights whose run files carry the plan's keys (this version, this wind):
+    stale or foreign files in the folder are never mixed in."""
+    from gustenv.analysis.results import load_run
+    from gustenv.reproduce.runner import task_status
+
+    return Results(load_run(t.path(plan.root)) for t in plan.flights
+                   if task_status(t, plan.root) == "done")
+
+
 def analyse(plan) -> dict:
     """Write ``tables/*.csv``; returns name -> path."""
     from gustenv.reproduce.runner import flight_records
@@ -121,7 +131,7 @@ def analyse(plan) -> dict:
     root = plan.root
     tables = root / "tables"
     tables.mkdir(parents=True, exist_ok=True)
-    res = Results.from_folder(root)
+    res = plan_results(plan)
     recs = flight_records(plan)
     out = {}
     ws = wind_statistics(plan)
@@ -263,7 +273,7 @@ def write_report(plan, wall: float = float("nan")) -> Path:
     from gustenv.reproduce.runner import flight_records
 
     root = plan.root
-    res = Results.from_folder(root)
+    res = plan_results(plan)
     recs = flight_records(plan)
     ws = wind_statistics(plan)
     js = root / "tables" / "analysis.json"

@@ -246,15 +246,18 @@ def _make_les(source: LesSource, root):
 
 
 def flight_records(plan: Plan) -> dict:
-    """task name -> the JSON record written beside each run file (those that exist)."""
+    """task name -> the JSON record written beside each run file (those of this plan's
+    keys)."""
     import json
 
     out = {}
     for t in plan.flights:
         p = t.path(plan.root).with_suffix(".json")
-        if p.exists():
+        if p.exists() and task_status(t, plan.root) == "done":
             with open(p) as f:
-                out[t.name] = json.load(f)
+                rec = json.load(f)
+            if rec.get("key") == t.key:
+                out[t.name] = rec
     return out
 
 

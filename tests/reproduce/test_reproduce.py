@@ -141,3 +141,21 @@ def test_mpi_ranks_write_the_serial_wind_files(tmp_path):
         for k in d1:
             np.testing.assert_array_equal(d1[k], d2[k])
         assert a1["key"] == a2["key"]
+
+
+def test_stale_and_foreign_run_files_are_never_mixed_in(tmp_path):
+    """A run file of another key (another version or wind) at a planned flight's path, and one
+    of a case outside the plan, are left out of the analysis; the planned one is 'stale'."""
+    from gustenv.reproduce.report import plan_results
+
+    plan = make_plan(tmp_path, cases="VK1", aircraft="flexible", settings=TINY)
+    run_stages(plan, ("wind",), progress=False)
+    (task,) = plan.resolve_flights()
+    for path, key in ((task.path(tmp_path), "another-key"),
+                      (tmp_path / "runs" / "flexible" / "VK3.h5", task.key)):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with h5py.File(path, "w") as f:
+            f.attrs["key"] = key
+            f["t"] = np.arange(40) * 0.025
+    assert task_status(task, tmp_path) == "stale"
+    assert len(plan_results(plan)) == 0
