@@ -94,11 +94,14 @@ def _group_label(source, case):
 def _mean_load(name, paper, tol, sharpy=False):
     def compute(res: Results) -> Finding:
         runs = _runs(res, need=1)
-        vals = [float(np.mean(r.sharpy_ip() if sharpy else r.load(name))) for r in runs]
+        series = [r.sharpy_ip() if sharpy else r.load(name) for r in runs]
+        vals = [float(np.mean(v)) for v in series]
+        trim = float(np.mean([v[0] for v in series]))
         m = float(np.mean(vals))
         ok = abs(m - paper) <= tol
         return Finding(verdict(ok), f"{m:.1f} N m (flight means {min(vals):.1f} .. "
-                       f"{max(vals):.1f}, {len(vals)} flexible flights)", {"mean": m})
+                       f"{max(vals):.1f}, {len(vals)} flexible flights; trim value at t = 0: "
+                       f"{trim:.1f})", {"mean": m, "trim": trim})
     return compute
 
 

@@ -351,8 +351,8 @@ def _deviations(plan, ws, modes, res) -> list:
     L.append("- **Model data.** The flexible and stiff presets are the paper's table 2 "
              "(`gustenv.aircraft.hale`); the paper's quoted trim loads (OOP -1700, IP 370 N m) "
              "match SHARPy's `sharpy` preset (OOP -1722, element-centre IP 492 N m) better "
-             "than the table-2 `flexible` one (SHARPy: -1658 / 153 N m), see "
-             "`/work/shared/reference/sharpy/README.md`.")
+             "than the table-2 `flexible` one (SHARPy: -1658 / 153 N m; SHARPy runs on our "
+             "presets, the project's reference data).")
     L.append("- **IP under two definitions.** `IP` is our frame-independent in-plane root "
              "moment (section loads at the root element's centre); `IP (SHARPy formula)` is "
              "SHARPy's element-centre strain formula (`sharpy_element_loads`) evaluated in "
