@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,6 +20,8 @@ from gustenv.reproduce.tasks import field_identity, task_key, write_json
 __all__ = ["LesSource", "les_sources", "parse_les_fields", "quick_config"]
 
 CASE_NAMES = ("mild", "regular", "severe")
+
+log = logging.getLogger(__name__)
 
 
 def parse_les_fields(text: str | None) -> dict:
@@ -135,7 +138,7 @@ def les_sources(cases, root, les_fields: str | None, quick: bool) -> list:
     needed = [c for c in CASE_NAMES if any(k.source == "les" and k.case == c for k in cases)]
     unused = sorted(set(given) - set(needed))
     if unused:
-        raise ValueError(f"--les-field given for {unused}, but no selected LES case uses it")
+        log.warning("--les-field given for %s, but no selected LES case uses it", unused)
     out = []
     for case in needed:
         if case in given:

@@ -16,8 +16,8 @@ TINY = Settings(duration=0.1, kaimal_width=40.0, box_duration=20.0, quick=True)
 
 
 def test_bad_names_and_les_fields_fail_before_anything_runs(tmp_path):
-    """Unknown cases/aircraft list the valid names; a missing, unreadable or unused LES field
-    raises while planning, and nothing is written."""
+    """Unknown cases/aircraft list the valid names; a missing or unreadable LES field raises
+    while planning (an unused one is only warned about), and nothing is written."""
     out = tmp_path / "out"
     with pytest.raises(ValueError, match="valid: L11, L12"):
         make_plan(out, cases="X*")
@@ -33,8 +33,7 @@ def test_bad_names_and_les_fields_fail_before_anything_runs(tmp_path):
         make_plan(out, cases="L2*", les_fields=f"windy={junk}")
     good = tmp_path / "uniform.h5"
     UniformWind((5.0, 0.0, 0.0)).save(good)
-    with pytest.raises(ValueError, match="no selected LES case uses it"):
-        make_plan(out, cases="K*", les_fields=f"regular={good}")
+    assert make_plan(out, cases="K*", les_fields=f"regular={good}").les == []   # unused: warned
     assert make_plan(out, cases="L2*", les_fields=f"regular={good}").les[0].given
     assert not out.exists()
     assert main(["reproduce", "-o", str(out), "--cases", "Q1"]) == 2
