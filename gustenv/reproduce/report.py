@@ -299,8 +299,8 @@ def write_report(plan, wall: float = float("nan")) -> Path:
           f"| machine | {_machine()} |",
           f"| flights | {n_ok} completed, {len(failed)} failed, "
           f"{len(plan.flights) - len(recs)} not flown, of {len(plan.flights)} planned |",
-          f"| time | this invocation {wall:.0f} s wall; flights {core:.0f} s of process time "
-          f"in total (sum of per-flight wall times, one thread each) |",
+          f"| time | this invocation {wall:.0f} s wall; flights: {core:.0f} s, the sum of their "
+          f"wall times (one thread each, so about their core time on a free core) |",
           f"| flights | {plan.settings.duration:g} s at dt {plan.settings.dt:g} s, open loop "
           f"(elevator and thrust at trim), from {FLIGHT.altitude:g} m, heading into the wind |",
           f"| seeds | Kaimal and von Kármán: {SEEDS} (the paper gives none) |", ""]
