@@ -304,7 +304,14 @@ def write_report(plan, wall: float = float("nan")) -> Path:
           f"| flights | {plan.settings.duration:g} s at dt {plan.settings.dt:g} s, open loop "
           f"(elevator and thrust at trim), from {FLIGHT.altitude:g} m, heading into the wind |",
           f"| seeds | Kaimal and von Kármán: {SEEDS} (the paper gives none) |", ""]
-    L += ["## Claims", "",
+    small = [c for (src, c), st in ws.items() if src == "les"
+             and st["grid"][2] * st["grid"][3] < 1024 * 512]
+    L += ["## Claims", ""]
+    if small:
+        L += [f"> The LES fields of {', '.join(sorted(small))} are small on-the-spot fields, not "
+              "the paper's LES (see Deviations): every verdict that involves LES flights tests "
+              "the pipeline with an under-resolved field, not the paper's LES.", ""]
+    L += [
           "| id | paper (where) | the paper says | ours | verdict | rule / note |",
           "|---|---|---|---|---|---|"]
     counts = {}
