@@ -9,7 +9,7 @@ from gustenv.analysis.paper import (MATRIX, SEEDS, flies, paper_case, select_air
 from gustenv.analysis.results import (Results, RunData, dimensional_increment_pdf,
                                       envelope_extents, pooled_envelope)
 
-# docs/verification.md item 23: the seed paper's table 3 (case, U10 [m/s], I10 [%], Y(t=0) [m], model)
+# docs/verification.md item 32: the seed paper's table 3 (case, U10 [m/s], I10 [%], Y(t=0) [m], model)
 TABLE3 = """L11 5.05 8.87 0 LES
 L12 5.05 8.87 10 LES
 L13 5.05 8.87 50 LES
@@ -34,7 +34,7 @@ VK3 4.74 12.73 - vonKarman"""
 
 
 def test_matrix_is_table_3():
-    """docs/verification.md item 23: 21 cases in the paper's order with its U10, TI and Y."""
+    """docs/verification.md item 32: 21 cases in the paper's order with its U10, TI and Y."""
     source = {"LES": "les", "Kaimal": "kaimal", "vonKarman": "vonkarman"}
     rows = [line.split() for line in TABLE3.splitlines()]
     assert [c.name for c in MATRIX] == [r[0] for r in rows]

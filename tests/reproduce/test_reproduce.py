@@ -65,7 +65,7 @@ def _datasets(path):
 
 @pytest.mark.slow
 def test_jobs_1_and_2_identical_and_a_killed_run_resumes_only_missing(tmp_path):
-    """docs/verification.md item 23: four 4-step flights (K1, VK1; flexible and stiff) flown
+    """docs/verification.md item 32: four 4-step flights (K1, VK1; flexible and stiff) flown
     with --jobs 1 and --jobs 2 give identical run files (every dataset and attribute); after
     deleting one run file (a run killed before writing it) the fly stage flies only that one
     and leaves the others untouched."""

@@ -26,7 +26,7 @@ def flight(sharpy_trim):
 
 
 def test_station_lift_sums_to_the_wing_lift(flight):
-    """docs/verification.md item 22: the lift lumped on the stations of each wing sums to that
+    """docs/verification.md item 31: the lift lumped on the stations of each wing sums to that
     wing's lift from its UVLM panel forces (projected on the same lift direction) within 1 %;
     the wings together carry about the aircraft's weight (78.25 kg x 9.81, +-15 %: tail
     download and the gusts of 4 steps)."""
@@ -56,7 +56,7 @@ def test_station_wind_is_the_wind_at_the_wing_nodes(flight):
 
 
 def test_in_flight_sharpy_formula_at_t0_equals_the_trim_state_value(flight, sharpy_trim):
-    """docs/verification.md items 18 and 22: SHARPy's element-centre root loads of the flight
+    """docs/verification.md items 18 and 31: SHARPy's element-centre root loads of the flight
     state rewritten in frame A, at t = 0, equal the formula on the trim state (to 1e-6 N m),
     and the in-plane value is SHARPy's +492 N m within 3 %."""
     sim, _, t0 = flight
