@@ -1,4 +1,5 @@
-"""The ``les`` command: ``les run config.toml``, ``les info config.toml``, ``les validate``.
+"""The ``les`` command: ``les run config.toml``, ``les info config.toml [--json]``,
+``les report config.toml`` (a finished run's validation and spin-up history), ``les validate``.
 
 Run in parallel with ``mpiexec -n 4 les run config.toml`` (needs the ``[mpi]`` extra); a run
 started without an MPI launcher never imports mpi4py.
@@ -68,7 +69,16 @@ def cmd_info(args) -> int:
     from les.config import load_config
     from les.cost import estimate_cost
     cfg = load_config(args.config)
-    print(estimate_cost(cfg, us_per_point_step=args.us_per_point).report())
+    est = estimate_cost(cfg, us_per_point_step=args.us_per_point)
+    if args.json:
+        import json
+        from les.fields import case_field_path
+        data = est.as_dict()
+        data["config"] = str(args.config)
+        data["field_path"] = str(case_field_path(cfg))
+        print(json.dumps(data, indent=2))
+    else:
+        print(est.report())
     return 0
 
 
@@ -77,6 +87,50 @@ def cmd_validate(args) -> int:
     _setup_logging(0, args.quiet)
     table, ok = run_validation(args.output, quick=args.quick, restart=args.restart)
     print(table)
+    return 0 if ok else 1
+
+
+def cmd_report(args) -> int:
+    from pathlib import Path
+    from les.config import load_config
+    from les.fieldstats import plot_history, run_report, settling_time
+    cfg = load_config(args.config)
+    folder = Path(cfg.output.directory if args.output is None else args.output)
+    ok = True
+    if list(folder.glob("*_les.h5")):
+        text, checks = run_report(folder, paper=args.paper)
+        print(text)
+        ok = all(c.passed for c in checks)
+    else:
+        print(f"{folder}: no finished field yet; spin-up histories only")
+        ok = False
+    # settling after each refinement: a later stage's reference is its last third, the
+    # target grid's the sampling window
+    ends = [0.0] + [float(sum(s.duration for s in cfg.stages[:i + 1]))
+                    for i in range(len(cfg.stages))]
+    hists = [(f"stage {i + 1}", folder / f"stage{i + 1}" / "history.h5", ends[i], ends[i + 1])
+             for i in range(1, len(cfg.stages))]
+    hists.append(("target", folder / "history.h5", ends[-1], cfg.run.spinup))
+    for name, path, t0, t1 in hists:
+        if not path.exists():
+            continue
+        ref = t1 if name == "target" else t1 - (t1 - t0) / 3
+        zb = (0.02, cfg.output.z_max / cfg.grid.lz)  # the written sub-volume above 0.02 H
+        try:
+            s = settling_time(path, ref, window=args.window, z_band=zb)
+        except ValueError as exc:
+            print(f"\n{name}: {exc}")
+            continue
+        print(f"\n{name}: refined at t = {s.t_refine:.0f} s; reference t >= {ref:.0f} s "
+              f"(u* = {s.u_star_ref:.4f} m/s); stationary (u* within 2 %, sigma_u(z) within "
+              f"5 % for {zb[0] * cfg.grid.lz:.0f} <= z <= {zb[1] * cfg.grid.lz:.0f} m, "
+              f"{args.window:g} s windows) from t = {s.t_settled:.0f} s, i.e. "
+              f"{s.settling_time:.0f} s after the refinement")
+        for w0, du, ds in zip(s.window_start, s.dev_u_star, s.dev_sigma_u):
+            print(f"  window {w0:7.0f} s: |u*/ref - 1| = {100 * du:5.2f} %, "
+                  f"max_z |sigma_u/ref - 1| = {100 * ds:5.2f} %")
+    if args.png:
+        print(f"figure: {plot_history(folder, args.png, t_sample=cfg.run.spinup)}")
     return 0 if ok else 1
 
 
@@ -94,11 +148,23 @@ def main(argv=None) -> int:
     r.add_argument("--output", default=None, help="override output.directory")
     r.add_argument("--quiet", action="store_true")
     r.set_defaults(func=cmd_run)
-    i = sub.add_parser("info", help="grid, steps and estimated cost of a config")
+    i = sub.add_parser("info", help="grid, stages, steps per stage, estimated core-hours and "
+                       "output size of a config")
     i.add_argument("config")
     i.add_argument("--us-per-point", type=float, default=None,
                    help="measured µs per point per step (default: the benchmark figure)")
+    i.add_argument("--json", action="store_true", help="print the plan as JSON")
     i.set_defaults(func=cmd_info)
+    rp = sub.add_parser("report", help="validation table, 10 m statistics and spin-up "
+                        "settling of a finished run")
+    rp.add_argument("config")
+    rp.add_argument("--output", default=None, help="run folder (default: output.directory)")
+    rp.add_argument("--paper", type=float, nargs=2, default=None, metavar=("U10", "TI"),
+                    help="the seed paper's U10 [m/s] and TI [%%] for the comparison")
+    rp.add_argument("--png", default=None, help="write the stage-history figure here")
+    rp.add_argument("--window", type=float, default=50.0,
+                    help="averaging window of the settling test [s] (default 50)")
+    rp.set_defaults(func=cmd_report)
     v = sub.add_parser("validate", help="small ABL run with the statistical checks")
     v.add_argument("--output", default="les_validate")
     v.add_argument("--quick", action="store_true", help="very short run (smoke test)")

@@ -5,7 +5,7 @@ from the disk cache, built by ``gustenv.linear.linearise("flexible")`` if missin
 nonlinear flight is stored in ``docs/linear/runs/`` as soon as it is flown, so an interrupted
 run resumes). Writes ``docs/linear/results.json`` and ``docs/linear/gusts.png``.
 
-Cases (docs/verification.md item 30): vertical 1 - cos gusts of 10 m at 0.25, 0.5 and
+Cases (docs/verification.md item 33): vertical 1 - cos gusts of 10 m at 0.25, 0.5 and
 2 m/s starting 5 m ahead of the reference point, 6 s of flight; mild von Karman turbulence
 (seed 0), 20 s of flight from (0, 0, 10 m) heading into the wind. The nonlinear model
 runs at the env's settings (FSI tolerance 1e-4, rate limits off). Compared: the increments of

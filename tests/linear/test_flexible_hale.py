@@ -1,6 +1,6 @@
 """The committed linear model of the flexible HALE (``docs/linear/hale_flexible_rom.npz``,
 made by ``docs/linear/make_rom.py``) against fresh nonlinear flights (docs/verification.md
-item 30). Slow: each nonlinear flight is 6-20 s of the default HALE."""
+item 33). Slow: each nonlinear flight is 6-20 s of the default HALE."""
 
 from pathlib import Path
 
@@ -38,7 +38,7 @@ def _rel_rms(a, b):
 
 def test_small_gust_within_3_percent(flexible):
     """0.25 m/s, 10 m vertical 1 - cos gust, 6 s: the root OOP increment of the linear model
-    within 3 % relative RMS of the nonlinear model's (item 30; measured 1.2 %). Torsion
+    within 3 % relative RMS of the nonlinear model's (item 33; measured 1.2 %). Torsion
     (peak 1.9 N m) is held to 8 %: measured 7.0 % with the committed 121-state model and
     6.2 % with the full 215-state ERA model, so the gap to the issue's 3 % is in the
     identification, not the truncation (docs/linear/README.md)."""
@@ -56,7 +56,7 @@ def test_small_gust_within_3_percent(flexible):
 
 def test_mild_von_karman_oop_rms_within_10_percent(flexible):
     """Mild von Karman turbulence (seed 0), 20 s from (0, 0, 10 m) into the wind: the OOP
-    RMS of the linear and nonlinear models within 10 % on the same field (item 30)."""
+    RMS of the linear and nonlinear models within 10 % on the same field (item 33)."""
     from gustenv.wind import von_karman
 
     model, tr, lin = flexible

@@ -1,4 +1,4 @@
-"""ERA / balanced truncation on systems with known answers (docs/verification.md item 31;
+"""ERA / balanced truncation on systems with known answers (docs/verification.md item 34;
 no flight solver involved)."""
 
 import numpy as np
