@@ -7,6 +7,7 @@ examples:
   gustenv wind info regular.h5
   gustenv rollout --turbulence vonkarman --case regular --episodes 3 -o runs
   gustenv cache info
+  gustenv reproduce --quick -o q
 
 The first run compiles the numerical kernels once (about two minutes); later runs start in
 seconds. Trims and Kaimal boxes are cached on disk ($GUSTENV_CACHE_DIR, default
@@ -353,6 +354,7 @@ def build_parser() -> argparse.ArgumentParser:
     """
     from gustenv.diskcache import add_cache_command
     from gustenv.envs.rollout import add_rollout_command
+    from gustenv.reproduce.command import add_reproduce_command
 
     doc = __doc__.split("\n", 1)
     parser = _Parser(prog="gustenv", description=doc[0], epilog=doc[1].strip())
@@ -364,6 +366,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_wind_commands(sub)
     add_rollout_command(sub)
     add_cache_command(sub)
+    add_reproduce_command(sub)
     from gustenv.benchmark.cli import add_benchmark_command
 
     add_benchmark_command(sub)
