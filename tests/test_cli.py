@@ -178,6 +178,7 @@ def test_fly_end_to_end(tmp_path, capsys, caplog, monkeypatch, flight_cache):
     from gustenv.envs.cache import clear_memory_caches
 
     monkeypatch.setenv("GUSTENV_CACHE_DIR", str(flight_cache))
+    clear_memory_caches()  # a trim made by an earlier test in this process would skip the disk
     run_file, png = tmp_path / "run.h5", tmp_path / "flight.png"
     old = os.umask(0o022)
     try:
