@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import platform
 import statistics
 import time
 
@@ -16,16 +15,10 @@ def single_core():
 
 
 def machine() -> str:
-    cpu = platform.processor() or "unknown CPU"
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return f"{cpu}, {os.cpu_count()} logical cores, Python {platform.python_version()}"
+    """The machine in one line (:func:`gustenv._machine.machine_description`)."""
+    from gustenv._machine import machine_description
+
+    return machine_description()
 
 
 def median_time(fn, repeat: int = 5, warmup: int = 1):

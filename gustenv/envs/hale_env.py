@@ -481,9 +481,9 @@ class HALEEnv(gym.Env):
                 "root_loads": self.sim.root_loads()}
         return obs, info
 
-    def step(self, action):
-        if self._done or self.sim is None:
-            raise RuntimeError("the episode has ended (or never started): call reset()")
+    def _checked_action(self, action) -> np.ndarray:
+        """The action as a float64 vector, refused unless finite, in [-1, 1] and of the
+        action space's shape."""
         a = np.asarray(action, dtype=np.float64).reshape(-1)
         if a.shape != (len(self.channels),):
             raise ValueError(f"action must have shape ({len(self.channels)},) for channels "
@@ -491,6 +491,12 @@ class HALEEnv(gym.Env):
         if not np.all(np.isfinite(a)) or np.any(np.abs(a) > 1.0):
             raise ValueError(f"action {a.tolist()} must be finite and in [-1, 1] (the action "
                              f"space {self.action_space})")
+        return a
+
+    def step(self, action):
+        if self._done or self.sim is None:
+            raise RuntimeError("the episode has ended (or never started): call reset()")
+        a = self._checked_action(action)
         command = {c: self._centre[c] + a[k] * self.authority[c]
                    for k, c in enumerate(self.channels)}
         sq = np.zeros(3)

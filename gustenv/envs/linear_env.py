@@ -136,13 +136,7 @@ class LinearHALEEnv(HALEEnv):
     def step(self, action):
         if self._done or self.x is None:
             raise RuntimeError("the episode has ended (or never started): call reset()")
-        a = np.asarray(action, dtype=np.float64).reshape(-1)
-        if a.shape != (len(self.channels),):
-            raise ValueError(f"action must have shape ({len(self.channels)},) for channels "
-                             f"{self.channels}; got {np.shape(action)}")
-        if not np.all(np.isfinite(a)) or np.any(np.abs(a) > 1.0):
-            raise ValueError(f"action {a.tolist()} must be finite and in [-1, 1] (the action "
-                             f"space {self.action_space})")
+        a = self._checked_action(action)
         command = self._centres + a * self._authorities
         sq = np.zeros(3)
         done_sub, term, trunc = 0, "", ""

@@ -10,9 +10,7 @@ from __future__ import annotations
 import csv
 import json
 import os
-import platform
 import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
@@ -253,18 +251,10 @@ def _commit() -> str:
 
 
 def _machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
+    from gustenv._machine import machine_description
+
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
-    return (f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, load average "
-            f"{load:.1f} when the report was written")
+    return f"{machine_description()}, load average {load:.1f} when the report was written"
 
 
 def write_report(plan, wall: float = float("nan")) -> Path:
