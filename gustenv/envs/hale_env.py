@@ -447,11 +447,10 @@ class HALEEnv(gym.Env):
         ref = self.model.reference_node
         return np.array([st.pos[i, 2] - st.pos[ref, 2] for i in tips])
 
-    # ------------------------------------------------------------------ gym API
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        if options:
-            raise ValueError(f"HALE-v0 reset takes no options; got {sorted(options)}")
+    def _draw_episode_start(self):
+        """Draw the episode's wind realisation and lateral offset (``self.wind``,
+        ``wind_seed``, ``offset_y``); return ``(wind, offset_y [m], heading [rad] or None for
+        into the wind, start x in G [m])``."""
         wind, wind_seed = self.source.draw(self.np_random)
         choices = self.les["offset_choices"] if self.les else (0.0,)
         offset = float(choices[int(self.np_random.integers(len(choices)))]) \
@@ -461,6 +460,14 @@ class HALEEnv(gym.Env):
         if heading is None and self.source.kind != "wind":
             heading = np.pi
         x0 = self._start_x(wind, heading)
+        return wind, offset, heading, x0
+
+    # ------------------------------------------------------------------ gym API
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if options:
+            raise ValueError(f"HALE-v0 reset takes no options; got {sorted(options)}")
+        wind, offset, heading, x0 = self._draw_episode_start()
         self.sim = Simulation(self.model, wind, dt=self.dt, airspeed=self.airspeed,
                               position=(x0, offset, self.altitude), heading=heading,
                               wake_panels=self.wake_panels, trim_result=self.trim,

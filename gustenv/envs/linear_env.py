@@ -91,15 +91,7 @@ class LinearHALEEnv(HALEEnv):
         gym.Env.reset(self, seed=seed)
         if options:
             raise ValueError(f"HALE-v0 reset takes no options; got {sorted(options)}")
-        wind, wind_seed = self.source.draw(self.np_random)
-        choices = self.les["offset_choices"] if self.les else (0.0,)
-        offset = float(choices[int(self.np_random.integers(len(choices)))]) \
-            if len(choices) > 1 else float(choices[0])
-        self.wind, self.wind_seed, self.offset_y = wind, wind_seed, offset
-        heading = self.heading_arg
-        if heading is None and self.source.kind != "wind":
-            heading = np.pi
-        x0 = self._start_x(wind, heading)
+        wind, offset, heading, x0 = self._draw_episode_start()
         pos0 = np.array([x0, offset, self.altitude])
         w0 = wind.velocity(pos0[None], 0.0)[0]
         if heading is None:

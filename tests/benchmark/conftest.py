@@ -1,7 +1,6 @@
 """Fixtures of the benchmark tests: the small HALE of the env tests (same discretisation) and a
 session trim/wind cache folder."""
 
-import os
 
 import pytest
 
@@ -17,15 +16,7 @@ def small_overrides():
     return dict(aircraft=build_model(hale("flexible", **SMALL)), wake_panels=4)
 
 
-@pytest.fixture()
-def cache_env(tmp_path_factory):
-    """Point the trim / Kaimal disk cache at a session folder."""
-    path = tmp_path_factory.getbasetemp() / "gustenv_cache"
-    path.mkdir(exist_ok=True)
-    old = os.environ.get("GUSTENV_CACHE_DIR")
-    os.environ["GUSTENV_CACHE_DIR"] = str(path)
-    yield path
-    if old is None:
-        os.environ.pop("GUSTENV_CACHE_DIR", None)
-    else:
-        os.environ["GUSTENV_CACHE_DIR"] = old
+@pytest.fixture(scope="session")
+def cache_env(gustenv_cache_dir):
+    """The session's trim / Kaimal disk cache folder (tests/conftest.py)."""
+    return gustenv_cache_dir

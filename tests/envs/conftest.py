@@ -5,7 +5,6 @@ The small aircraft (3 + 1 elements per semi-wing so the 8-12 m ailerons sit on b
 the default discretisation costs ~0.5-1 s per step and is left to the benchmarks.
 """
 
-import os
 
 import numpy as np
 import pytest
@@ -18,17 +17,10 @@ from gustenv.wind.field import GridField
 SMALL = dict(wing_elements=(3, 1), fuselage_elements=1, fin_elements=1, tail_elements=1)
 
 
-@pytest.fixture(scope="session", autouse=True)
-def trim_cache_dir(tmp_path_factory):
-    """Point the env's on-disk trim cache at a session folder (inherited by vector workers)."""
-    path = tmp_path_factory.mktemp("gustenv_cache")
-    old = os.environ.get("GUSTENV_CACHE_DIR")
-    os.environ["GUSTENV_CACHE_DIR"] = str(path)
-    yield path
-    if old is None:
-        os.environ.pop("GUSTENV_CACHE_DIR", None)
-    else:
-        os.environ["GUSTENV_CACHE_DIR"] = old
+@pytest.fixture(scope="session")
+def trim_cache_dir(gustenv_cache_dir):
+    """The session's disk cache folder (tests/conftest.py), for subprocess environments."""
+    return gustenv_cache_dir
 
 
 @pytest.fixture(scope="session")

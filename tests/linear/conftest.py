@@ -6,7 +6,6 @@ same physics as the default aircraft at a fraction of the cost per coupled step;
 dt = 0.1 s its 20 s pulse responses (six flights) take ~1,200 coupled steps.
 """
 
-import os
 
 import pytest
 
@@ -14,20 +13,6 @@ from gustenv.aircraft import hale
 from gustenv.sim import build_model
 
 from linear_helpers import DT, SMALL, SMALL_LINEAR
-
-
-
-@pytest.fixture(scope="session", autouse=True)
-def linear_cache_dir(tmp_path_factory):
-    """Point the on-disk trim and linear-model caches at a session folder."""
-    path = tmp_path_factory.mktemp("gustenv_linear_cache")
-    old = os.environ.get("GUSTENV_CACHE_DIR")
-    os.environ["GUSTENV_CACHE_DIR"] = str(path)
-    yield path
-    if old is None:
-        os.environ.pop("GUSTENV_CACHE_DIR", None)
-    else:
-        os.environ["GUSTENV_CACHE_DIR"] = old
 
 
 @pytest.fixture(scope="session")
