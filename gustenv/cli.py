@@ -9,8 +9,8 @@ examples:
   gustenv cache info
   gustenv reproduce --quick -o q
 
-The first run compiles the numerical kernels once (about two minutes); later runs start in
-seconds. Trims and Kaimal boxes are cached on disk ($GUSTENV_CACHE_DIR, default
+The first run compiles the numerical kernels once, on every core (about a minute on two);
+later runs start in seconds. Trims and Kaimal boxes are cached on disk ($GUSTENV_CACHE_DIR, default
 ~/.cache/gustenv; see `gustenv cache info`). Each subcommand has its own --help.
 """
 
@@ -182,12 +182,34 @@ def add_wind_commands(sub) -> None:
 
 
 # ---------------------------------------------------------------------------- trim and fly
-def _announce_compiling() -> None:
-    from gustenv.compilation import FIRST_RUN_COMPILE_S
+class _CompileNotice:
+    """The first-run notice, said once per command: when the kernels are compiled in parallel
+    worker processes (:func:`gustenv.compilation.precompile`) or, failing that, when numba
+    starts compiling in this process."""
 
-    if log.isEnabledFor(logging.INFO):
-        print(f"compiling numerical kernels, first run only, ~{FIRST_RUN_COMPILE_S} s on a free "
-              f"core (longer on a busy machine) ...", file=sys.stderr, flush=True)
+    def __init__(self):
+        self.said = False
+
+    def _say(self, text: str) -> None:
+        if not self.said and log.isEnabledFor(logging.INFO):
+            print(f"compiling numerical kernels, first run only, {text} ...", file=sys.stderr,
+                  flush=True)
+        self.said = True
+
+    def parallel(self, workers: int, estimate_s: float) -> None:
+        self._say(f"~{estimate_s:.0f} s on {workers} cores (longer on a busy machine)")
+
+    def serial(self) -> None:
+        from gustenv.compilation import first_run_cpu_s
+
+        self._say(f"~{first_run_cpu_s():.0f} s on a free core (longer on a busy machine)")
+
+
+def _compile_first(notice: _CompileNotice):
+    """Fill numba's cache with the first-run kernels in parallel (if any is missing)."""
+    from gustenv.compilation import precompile
+
+    return precompile(on_start=notice.parallel)
 
 
 def _trim(args) -> int:
@@ -195,7 +217,9 @@ def _trim(args) -> int:
     from gustenv.sim import trim
 
     t0 = time.perf_counter()
-    with CompileWatch(_announce_compiling):
+    notice = _CompileNotice()
+    with CompileWatch(notice.serial):
+        _compile_first(notice)
         res = trim(args.aircraft, airspeed=args.airspeed, rho=args.rho, gravity=args.gravity)
     loads = res.root_loads()[0]
     print(f"trim of the HALE ({args.aircraft}) at {args.airspeed:g} m/s, rho {args.rho:g} "
@@ -259,8 +283,10 @@ def _fly(args) -> int:
         from gustenv.wind import open_field
 
         wind = open_field(args.wind)
-    watch = CompileWatch(_announce_compiling)
+    notice = _CompileNotice()
+    watch = CompileWatch(notice.serial)
     with watch:
+        pre = _compile_first(notice)
         log.info("trimming the HALE (%s) at %g m/s ...", args.aircraft, args.airspeed)
         t0 = time.perf_counter()
         model = get_model(args.aircraft)
@@ -281,8 +307,9 @@ def _fly(args) -> int:
     rest = wall - first
     rate = (f"then {(sim.t - sim.dt) / rest:.2f} simulated s per wall s"
             if len(sim.step_walls) > 1 and rest > 0 else "a single step")
-    compiled = (f"; numba compiled kernels for {watch.seconds:.0f} s in all, cached for later "
-                f"runs" if watch.compilations else "")
+    compiling = watch.seconds + (pre.wall_s if pre else 0.0)
+    compiled = (f"; numba compiled kernels for {compiling:.0f} s in all, cached for later "
+                f"runs" if watch.compilations or pre else "")
     print(f"flew {sim.t:.2f} s in {wall:.1f} s: first step {first:.1f} s, {rate}; "
           f"{np.mean(sim.fsi_history):.1f} FSI iterations per step{compiled}")
     print("  right-wing root loads [N m]      mean       std       min       max")

@@ -234,6 +234,33 @@ def test_compile_watch_says_when_numba_compiles():
     assert calls == [1] and again.compilations == 0
 
 
+def test_fly_says_once_that_it_compiles(capsys, caplog, monkeypatch):
+    """On a first run the notice comes before the trim, names the expected time and the
+    cores from gustenv.compilation.precompile, and is not repeated when numba later compiles
+    in the command's own process."""
+    import gustenv.compilation
+    import gustenv.envs.cache
+    from gustenv.errors import GustenvError
+
+    def precompile(on_start=None, **kwargs):
+        on_start(2, 41.6)
+        return gustenv.compilation.Precompiled(kernels=10, workers=2, wall_s=40.0)
+
+    def trim(*args, **kwargs):
+        from numba import njit
+
+        njit(cache=False)(lambda x: x + 1)(1)       # a compilation in this process
+        raise GustenvError("stopped after the notice")
+
+    monkeypatch.setattr(gustenv.compilation, "precompile", precompile)
+    monkeypatch.setattr(gustenv.envs.cache, "get_trim", trim)
+    caplog.set_level(logging.INFO, logger="gustenv")       # what main() sets without -q
+    code, err = run(capsys, "fly", "--wind", "none", "--duration", "1")
+    assert code == 2 and "stopped after the notice" in err
+    assert err.count("compiling numerical kernels") == 1
+    assert "compiling numerical kernels, first run only, ~42 s on 2 cores" in err
+
+
 def _fake_entries(folder):
     (folder / "trim").mkdir(parents=True)
     (folder / "wind").mkdir()
