@@ -215,15 +215,37 @@ def _compile(share: list[tuple[str, list[str]]]) -> list[tuple[str, float, str]]
     return done
 
 
+def _package(entry: dict) -> str:
+    return ".".join(entry["kernel"].split(":")[0].split(".")[:2])
+
+
 def _shares(entries: list[dict], n: int) -> tuple[list[list[dict]], list[float]]:
-    """Longest-processing-time split of ``entries`` into ``n`` shares of about equal recorded
-    CPU time; returns the shares and their times."""
+    """Split ``entries`` into ``n`` shares of about equal recorded CPU time, keeping a
+    subpackage's kernels together where that costs no balance (they share nested kernels,
+    which a process compiles once): a subpackage is split into its kernels while there are
+    fewer units than shares or it is over 10 % larger than an even share; then longest first
+    onto the least loaded share. Returns the shares and their times."""
+    units: dict[str, list[dict]] = {}
+    for e in entries:
+        units.setdefault(_package(e), []).append(e)
+    groups = list(units.values())
+
+    def cost(group):
+        return sum(e["cpu_s"] for e in group)
+
+    even = cost(entries) / n
+    while True:
+        big = max(groups, key=cost)
+        if len(big) == 1 or (len(groups) >= n and cost(big) <= 1.1 * even):
+            break
+        groups.remove(big)
+        groups += [[e] for e in big]
     shares: list[list[dict]] = [[] for _ in range(n)]
     loads = [0.0] * n
-    for e in sorted(entries, key=lambda e: -e["cpu_s"]):
+    for group in sorted(groups, key=lambda g: -cost(g)):
         i = loads.index(min(loads))
-        shares[i].append(e)
-        loads[i] += e["cpu_s"]
+        shares[i] += group
+        loads[i] += cost(group)
     return shares, loads
 
 
