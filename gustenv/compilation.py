@@ -14,7 +14,7 @@ seconds.
   and signatures README command 1 calls from Python are listed in ``first_run_kernels.json``
   (written by ``python -m gustenv.compilation record``, with each kernel's compile time),
   split into one share of about equal compile time per core: the command's process compiles
-  one share, spawned worker processes the others into the cache, from which the command then
+  one share, worker processes the others into the cache, from which the command then
   loads them. A kernel the list does not name (another aircraft, another path), or one whose
   worker failed, compiles in the command's process when it is called, as without the list.
 """
@@ -26,10 +26,10 @@ import json
 import logging
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
+import subprocess
+import sys
+import tempfile
 from dataclasses import dataclass
-from multiprocessing import get_context
 from pathlib import Path
 from typing import Callable
 
@@ -202,13 +202,15 @@ def _compile(share: list[tuple[str, list[str]]]) -> list[tuple[str, float, str]]
     """Compile each ``(kernel, signatures)`` of ``share`` into numba's on-disk cache (and this
     process); per kernel: its name, the CPU seconds taken, an error text ("" when it worked).
     """
+    from numba.core import sigutils
+
     done = []
     for kernel, signatures in share:
         t0 = time.process_time()
         try:
             disp = _dispatcher(kernel)
-            for sig in signatures:
-                disp.compile(sig)
+            for sig in signatures:               # the cache is keyed by the types, not text
+                disp.compile(sigutils.normalize_signature(sig)[0])
             done.append((kernel, time.process_time() - t0, ""))
         except Exception as exc:         # reported by the caller; the command compiles it
             done.append((kernel, time.process_time() - t0, f"{type(exc).__name__}: {exc}"))
@@ -264,8 +266,9 @@ def precompile(workers: int | None = None, on_start: Callable[[int, float], None
                path: Path = FIRST_RUN_KERNELS) -> Precompiled | None:
     """Compile the listed first-run kernels missing from numba's on-disk cache on ``workers``
     cores (default: all this process may use): the list is split into ``workers`` shares of
-    about equal recorded compile time; this process compiles one, ``workers - 1`` spawned
-    processes the others into the cache, and the call returns when all are done.
+    about equal recorded compile time; this process compiles one, ``workers - 1`` worker
+    processes (``python -m gustenv.compilation worker``) the others into the cache, and the
+    call returns when all are done.
 
     ``on_start(workers, estimate_s)`` is called first, with the largest share's recorded
     compile time [CPU s]. Returns ``None`` when there is nothing to do (every listed kernel
@@ -295,14 +298,18 @@ def precompile(workers: int | None = None, on_start: Callable[[int, float], None
         on_start(workers, max(loads))
     t0 = time.perf_counter()
     jobs = [[(e["kernel"], e["signatures"]) for e in share] for share in shares]
-    with ProcessPoolExecutor(workers - 1, mp_context=get_context("spawn")) as pool:
-        futures = {pool.submit(_compile, job): job for job in jobs[1:]}
+    with tempfile.TemporaryFile() as errors:
+        procs = [(subprocess.Popen([sys.executable, "-m", "gustenv.compilation", "worker",
+                                    json.dumps(job)], stdout=subprocess.PIPE, stderr=errors,
+                                   text=True), job) for job in jobs[1:]]
         done = _compile(jobs[0])
-        for future, job in futures.items():
-            try:
-                done += future.result()
-            except BrokenProcessPool as exc:     # a worker died (memory?): compile when called
-                done += [(kernel, 0.0, f"worker died: {exc}") for kernel, _ in job]
+        for proc, job in procs:
+            out = proc.communicate()[0]
+            if proc.returncode == 0:
+                done += [tuple(d) for d in json.loads(out)]
+            else:                        # the worker died (memory?): compile when called
+                done += [(kernel, 0.0, f"worker exit code {proc.returncode}")
+                         for kernel, _ in job]
     failed = []
     for kernel, cpu, error in done:
         log.debug("precompiled %s in %.1f CPU s", kernel, cpu)
@@ -336,17 +343,19 @@ def main(argv=None) -> None:
     """``python -m gustenv.compilation record``: rewrite :data:`FIRST_RUN_KERNELS` from a
     cold run of README command 1 (empty numba and gustenv caches in a temporary folder)."""
     import argparse
-    import subprocess
-    import sys
-    import tempfile
 
     ap = argparse.ArgumentParser(prog="python -m gustenv.compilation",
                                  description=main.__doc__.split(":", 1)[1].strip())
-    ap.add_argument("action", choices=["record"])
+    ap.add_argument("action", choices=["record", "worker"],
+                    help="record: rewrite the list; worker: compile SHARE (used by precompile)")
+    ap.add_argument("share", nargs="?", help=argparse.SUPPRESS)
     ap.add_argument("-o", "--output", type=Path, default=FIRST_RUN_KERNELS)
     ap.add_argument("--here", action="store_true", help="record in this process, on the "
                     "current caches (used by the cold run)")
     args = ap.parse_args(argv)
+    if args.action == "worker":
+        print(json.dumps(_compile(json.loads(args.share))))
+        return
     if args.here:
         _record(args.output)
         return

@@ -53,6 +53,11 @@ def test_precompile_fills_the_cache_in_worker_processes(tmp_path, monkeypatch):
     assert res.failed == ("gustenv.structure.rotations:skew",)
     names = sorted(p.name.split("-")[0] for p in (tmp_path / "numba").rglob("*.nbi"))
     assert names == ["rotations.cross", "rotations.quat_mul"]
+    code = ("import numpy as np; from gustenv.structure.rotations import cross; "
+            "a = np.ones(3); cross(a, a); print(sum(cross.stats.cache_hits.values()))")
+    loaded = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                            text=True, check=True).stdout
+    assert loaded.strip() == "1"                 # a later process loads the worker's kernel
     monkeypatch.setenv(compilation.PRECOMPILE_ENV, "0")
     assert precompile(workers=2, path=listed) is None
 
