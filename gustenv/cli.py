@@ -9,9 +9,10 @@ examples:
   gustenv cache info
   gustenv reproduce --quick -o q
 
-The first run compiles the numerical kernels once, on every core (about a minute on two);
-later runs start in seconds. Trims and Kaimal boxes are cached on disk ($GUSTENV_CACHE_DIR, default
-~/.cache/gustenv; see `gustenv cache info`). Each subcommand has its own --help.
+The first run compiles the numerical kernels once (about 140 CPU-seconds, shared by every
+core); later runs start in seconds. Trims and Kaimal boxes are cached on disk
+($GUSTENV_CACHE_DIR, default ~/.cache/gustenv; see `gustenv cache info`). Each subcommand
+has its own --help.
 """
 
 from __future__ import annotations
