@@ -68,20 +68,24 @@ def test_precompile_refuses_zero_workers():
 
 
 @pytest.mark.slow
-def test_first_run_kernels_cover_readme_command_1(tmp_path):
-    """Every gustenv kernel signature README command 1 calls from Python is in the list (else
-    its first run compiles it serially: rerun ``python -m gustenv.compilation record``).
-    A fresh interpreter flies 0.1 s on the current numba cache with the workers off."""
+def test_first_run_kernels_match_readme_command_1(tmp_path):
+    """The list is what README command 1 calls from Python: every listed signature is still
+    called (none stale after an argument type changed) and every kernel called is listed
+    (else its first run compiles it in one process: rerun ``python -m gustenv.compilation
+    record``). A listed kernel may also be called with a signature the record run compiled
+    inside another kernel (then in the cache with it). A fresh interpreter flies README
+    command 1 on the current numba cache with the workers off."""
     out = tmp_path / "kernels.json"
     env = dict(os.environ, GUSTENV_CACHE_DIR=str(tmp_path / "cache"),
                **{compilation.PRECOMPILE_ENV: "0"})
-    code = ("import sys, json; from gustenv.compilation import KernelTimer; "
+    code = ("import sys, json; from gustenv.compilation import KernelTimer, README_COMMAND_1; "
             "from gustenv.cli import main\n"
             "with KernelTimer() as t:\n"
-            "    assert main(['-q', 'fly', '--seed', '1', '--duration', '0.1']) == 0\n"
+            "    assert main(['-q', *README_COMMAND_1]) == 0\n"
             "json.dump(t.first_run_kernels(), open(sys.argv[1], 'w'))")
-    subprocess.run([sys.executable, "-c", code, str(out)], env=env, cwd=ROOT, check=True)
+    subprocess.run([sys.executable, "-c", code, str(out)], env=env, cwd=ROOT, check=True,
+                   stdout=subprocess.DEVNULL)
     listed = {(e["kernel"], s) for e in first_run_kernels() for s in e["signatures"]}
     called = {(e["kernel"], s) for e in json.loads(out.read_text()) for s in e["signatures"]}
-    assert called, "the flight called no kernel"
-    assert called <= listed, sorted(called - listed)
+    assert listed <= called, sorted(listed - called)
+    assert {k for k, _ in called} <= {k for k, _ in listed}, sorted(called - listed)
