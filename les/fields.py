@@ -10,11 +10,15 @@ driver such as ``gustenv reproduce`` can find the fields without knowing the con
 from __future__ import annotations
 
 import os
+
+import h5py
+import numpy as np
 from pathlib import Path
 
 from les.config import Config, load_config
 
-__all__ = ["CASES", "CONFIG_DIR", "case_config_path", "case_field_path", "field_path"]
+__all__ = ["CASES", "CONFIG_DIR", "case_config_path", "case_field_path", "config_metadata",
+           "field_mismatch", "field_path"]
 
 #: The seed paper's three turbulence cases (table 1).
 CASES = ("mild", "regular", "severe")
@@ -54,3 +58,40 @@ def field_path(case: str, resolution: str = "laptop", root=None) -> Path:
     """
     root = os.environ.get("LES_FIELDS_ROOT", ".") if root is None else root
     return case_field_path(load_config(case_config_path(case, resolution)), root=root)
+
+
+#: Metadata keys that identify the physics and numerics of a run (not where or when it ran).
+IDENTITY_KEYS = ("case", "u_star", "z0", "seed", "time_offset", "domain_lx", "domain_ly",
+                 "domain_lz", "grid_nx", "grid_ny", "grid_nz", "alpha_f", "stages")
+
+
+def config_metadata(cfg: Config) -> dict:
+    """Case metadata a run of ``cfg`` writes into its field and statistics files."""
+    g = cfg.grid
+    return dict(case=cfg.case.name, u_star=cfg.case.u_star, z0=cfg.case.z0,
+                seed=cfg.numerics.seed, time_offset=cfg.run.spinup, domain_lx=g.lx,
+                domain_ly=g.ly, domain_lz=g.lz, grid_nx=g.nx, grid_ny=g.ny, grid_nz=g.nz,
+                alpha_f=cfg.numerics.alpha_f, config=cfg.source,
+                stages=";".join(f"{s.coarsen}x:{s.duration:g}s" for s in cfg.stages),
+                generator="les (gustenv) neutral ABL LES, sixth-order compact, RK3")
+
+
+def field_mismatch(path, cfg: Config) -> list[str]:
+    """The identity keys (:data:`IDENTITY_KEYS`) in which the field file ``path`` differs from
+    what a run of ``cfg`` writes, as ``"key: file value != config value"``; empty if it is
+    that run's field. A file without a key counts as differing in it."""
+    want = config_metadata(cfg)
+    out = []
+    with h5py.File(path, "r") as f:
+        for k in IDENTITY_KEYS:
+            have = f.attrs.get(k)
+            if isinstance(have, bytes):
+                have = have.decode()
+            elif isinstance(have, np.generic):
+                have = have.item()
+            same = (have is not None and
+                    (have == want[k] if isinstance(want[k], str)
+                     else np.isclose(float(have), float(want[k]), rtol=1e-12, atol=0.0)))
+            if not same:
+                out.append(f"{k}: {have!r} != {want[k]!r}")
+    return out

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from les.config import Config
+from les.fields import config_metadata
 import h5py
 
 from les.grid import Grid
@@ -141,15 +142,8 @@ class Run:
                     spool.put(comp, i, k, plane)
 
     def metadata(self) -> dict:
-        """Case metadata written into the output files."""
-        c = self.cfg
-        g = c.grid
-        return dict(case=c.case.name, u_star=c.case.u_star, z0=c.case.z0,
-                    seed=c.numerics.seed, time_offset=c.run.spinup, domain_lx=g.lx,
-                    domain_ly=g.ly, domain_lz=g.lz, grid_nx=g.nx, grid_ny=g.ny, grid_nz=g.nz,
-                    alpha_f=c.numerics.alpha_f, config=c.source,
-                    stages=";".join(f"{s.coarsen}x:{s.duration:g}s" for s in c.stages),
-                    generator="les (gustenv) neutral ABL LES, sixth-order compact, RK3")
+        """Case metadata written into the output files (:func:`les.fields.config_metadata`)."""
+        return config_metadata(self.cfg)
 
     def _refine_from(self, model: LES, checkpoint: Path, coarse: Grid) -> None:
         """Set ``model`` to the state of a coarser stage's checkpoint, refined and projected."""

@@ -1,10 +1,12 @@
 """The LES fields of a reproduction: given files, or fields made with the ``les`` package.
 
 ``--les-field mild=F,regular=F,severe=F`` names existing gustenv.wind files (checked before
-anything runs). Without it the les stage makes each case's field: the les package's laptop
-configs (``les/configs/<case>_laptop.toml``, hours per case) for a full run, a tiny
-32 x 16 x 17 domain with a short spin-up for ``--quick`` (seconds; a smoke test of the
-pipeline, not turbulence to compare with the paper).
+anything runs). Without it a full run flies the laptop fields where ``les run
+les/configs/<case>_laptop.toml`` writes them (:func:`les.fields.field_path`:
+``les_fields/<case>_laptop/<case>_les.h5`` under ``$LES_FIELDS_ROOT`` or the working
+directory), and its les stage makes any that are missing there (about 35 core-minutes a case);
+``--quick`` makes a tiny 32 x 16 x 17 field per case inside the output folder (seconds; a smoke
+test of the pipeline, not turbulence to compare with the paper).
 """
 
 from __future__ import annotations
@@ -69,14 +71,19 @@ def quick_config(case: str, directory):
     return config_from_dict(data, source="gustenv reproduce --quick")
 
 
-def laptop_config(case: str, directory):
-    """The les package's laptop config of ``case``, writing into ``directory``."""
-    import les
-    from les.config import load_config
+def laptop_config(case: str, root=None):
+    """The les package's laptop config of ``case``, its output folder made absolute under
+    ``root`` (default ``$LES_FIELDS_ROOT`` or the working directory)."""
+    import os
 
-    cfg = load_config(Path(les.__file__).parent / "configs" / f"{case}_laptop.toml")
+    from les.config import load_config
+    from les.fields import case_config_path
+
+    cfg = load_config(case_config_path(case, "laptop"))
+    root = Path(os.environ.get("LES_FIELDS_ROOT", ".") if root is None else root)
+    folder = (root / cfg.output.directory).resolve()
     return dataclasses.replace(cfg, output=dataclasses.replace(cfg.output,
-                                                               directory=str(directory)))
+                                                               directory=str(folder)))
 
 
 @dataclass
@@ -97,13 +104,19 @@ class LesSource:
         return task_key({"kind": "les", "config": cfg})
 
     def ready(self) -> bool:
-        """Given, or made with this config (its key beside the field)."""
+        """Given, or made with this config: by this stage (its key beside the field) or by
+        ``les run`` of the same config (the field's metadata match it)."""
+        from les.fields import field_mismatch
+
         if self.given:
             return True
-        if not self.field_path.exists() or not self.key_path.exists():
+        if not self.field_path.exists():
             return False
-        with open(self.key_path) as f:
-            return json.load(f).get("key") == self.config_key()
+        if self.key_path.exists():
+            with open(self.key_path) as f:
+                if json.load(f).get("key") == self.config_key():
+                    return True
+        return not field_mismatch(self.field_path, self.config)
 
     def identity(self) -> str:
         return field_identity(self.field_path)
@@ -134,6 +147,8 @@ class LesSource:
 
 def les_sources(cases, root, les_fields: str | None, quick: bool) -> list:
     """The LES sources the selected cases need (one per turbulence case)."""
+    from les.fields import case_field_path
+
     given = parse_les_fields(les_fields)
     needed = [c for c in CASE_NAMES if any(k.source == "les" and k.case == c for k in cases)]
     unused = sorted(set(given) - set(needed))
@@ -144,7 +159,9 @@ def les_sources(cases, root, les_fields: str | None, quick: bool) -> list:
         if case in given:
             out.append(LesSource(case, given[case], True))
             continue
-        folder = (Path(root) / "les" / case).resolve()
-        cfg = quick_config(case, folder) if quick else laptop_config(case, folder)
-        out.append(LesSource(case, folder / f"{case}_les.h5", False, cfg))
+        if quick:
+            cfg = quick_config(case, (Path(root) / "les" / case).resolve())
+        else:
+            cfg = laptop_config(case)
+        out.append(LesSource(case, case_field_path(cfg), False, cfg))
     return out

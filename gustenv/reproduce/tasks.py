@@ -9,7 +9,8 @@ a temporary name and renamed (:func:`gustenv._atomic.atomic_path`).
 Layout of the output folder::
 
     wind/<source>_<case>.h5       Kaimal and von Kármán boxes (gustenv.wind format)
-    les/<case>/                   LES runs made by the les stage (field <case>_les.h5)
+    les/<case>/                   --quick: the tiny LES runs made by the les stage (field
+                                  <case>_les.h5); full runs use les.fields.field_path(case)
     runs/<aircraft>/<case>.h5     flights (gustenv.run format; attrs: key, status, ...)
     runs/<aircraft>/<case>.json   the flight's wall time and how it ended
 """

@@ -10,7 +10,7 @@ import pytest
 from les.cli import main
 from les.config import config_from_dict
 from les.cost import estimate_cost
-from les.fields import CASES, case_config_path, field_path
+from les.fields import CASES, case_config_path, field_mismatch, field_path
 from les.grid import Grid
 from les.refine import coarse_grid, refine_component
 from les.run import Run
@@ -134,6 +134,11 @@ def test_staged_run_restarts_across_stages_bit_identical(tmp_path):
         assert h1["U"].shape[1] == 9 and h2["U"].shape[1] == 17
         assert h1["time"][0] == 0.0 and h2["time"][0] == pytest.approx(20.0)
         assert np.all(np.diff(h2["time"][:]) >= 5.0 - 1e-9)
+    # the field is recognised as this config's run, whatever folder it was written to, and
+    # a config that differs in its physics is told apart by name
+    assert field_mismatch(full.field_path, cfg) == []
+    d["numerics"]["seed"] = 4
+    assert field_mismatch(full.field_path, config_from_dict(d)) == ["seed: 3 != 4"]
 
 
 def test_restart_without_checkpoint_is_refused(tmp_path):
