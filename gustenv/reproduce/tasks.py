@@ -51,7 +51,9 @@ class Settings:
     duration, dt : float
         Flight time and step [s].
     kaimal_width : float
-        Width of the Kaimal plane centred on the flight's start [m] (lateral drift room).
+        Width of the Kaimal plane centred on the flight's start [m] (lateral drift room: open
+        loop, the flexible HALE turns by 30–50° in Kaimal turbulence and left a 400 m plane
+        at its edge, |y| = 200 m, after 52–72 s of the 120 s flights).
     box_duration : float
         Record length of the Kaimal and von Kármán boxes [s]: the periodic box is
         U10 * box_duration long, more than the 1,200 m of air a 120 s flight crosses.
@@ -63,7 +65,7 @@ class Settings:
 
     duration: float = FLIGHT.duration
     dt: float = FLIGHT.dt
-    kaimal_width: float = 400.0
+    kaimal_width: float = 1000.0
     box_duration: float = 300.0
     kaimal_height: float = 50.0
     quick: bool = False
