@@ -288,6 +288,7 @@ def _fly(args) -> int:
     watch = CompileWatch(notice.serial)
     with watch:
         pre = _compile_first(notice)
+        in_precompile = watch.seconds           # this process's share, inside pre.wall_s
         log.info("trimming the HALE (%s) at %g m/s ...", args.aircraft, args.airspeed)
         t0 = time.perf_counter()
         model = get_model(args.aircraft)
@@ -308,7 +309,7 @@ def _fly(args) -> int:
     rest = wall - first
     rate = (f"then {(sim.t - sim.dt) / rest:.2f} simulated s per wall s"
             if len(sim.step_walls) > 1 and rest > 0 else "a single step")
-    compiling = watch.seconds + (pre.wall_s if pre else 0.0)
+    compiling = watch.seconds + (pre.wall_s - in_precompile if pre else 0.0)
     compiled = (f"; numba compiled kernels for {compiling:.0f} s in all, cached for later "
                 f"runs" if watch.compilations or pre else "")
     print(f"flew {sim.t:.2f} s in {wall:.1f} s: first step {first:.1f} s, {rate}; "
