@@ -238,6 +238,20 @@ def _cell(text) -> str:
     return str(text).replace("|", "\\|")
 
 
+def _les_resolution(st) -> str:
+    """How an LES field's grid compares with the paper's 1024 x 512 horizontal nodes over
+    1000 x 500 m ("" if as fine)."""
+    nt, nz, ny, nx = st["grid"]
+    (x0, x1), (y0, y1), _ = st["extent"]
+    if nx * ny >= 1024 * 512:
+        return ""
+    dx = (x1 - x0) / max(nx - 1, 1)
+    if nx * ny < 128 * 64:
+        return f"small on-the-spot fields ({nx} x {ny} nodes, {dx:.1f} m), not the paper's LES"
+    return (f"coarser than the paper's LES ({nx} x {ny} horizontal nodes, {dx:.1f} m spacing, "
+            f"against 1024 x 512, about 1 m)")
+
+
 def _commit() -> str:
     try:
         here = Path(gustenv.__file__).resolve().parent
@@ -294,13 +308,14 @@ def write_report(plan, wall: float = float("nan")) -> Path:
           f"| flights | {plan.settings.duration:g} s at dt {plan.settings.dt:g} s, open loop "
           f"(elevator and thrust at trim), from {FLIGHT.altitude:g} m, heading into the wind |",
           f"| seeds | Kaimal and von Kármán: {SEEDS} (the paper gives none) |", ""]
-    small = [c for (src, c), st in ws.items() if src == "les"
-             and st["grid"][2] * st["grid"][3] < 1024 * 512]
+    coarse = {c: _les_resolution(st) for (src, c), st in ws.items() if src == "les"}
+    coarse = {c: r for c, r in coarse.items() if r}
     L += ["## Claims", ""]
-    if small:
-        L += [f"> The LES fields of {', '.join(sorted(small))} are small on-the-spot fields, not "
-              "the paper's LES (see Deviations): every verdict that involves LES flights tests "
-              "the pipeline with an under-resolved field, not the paper's LES.", ""]
+    if coarse:
+        L += [f"> The LES fields of {', '.join(sorted(coarse))} are "
+              + "; ".join(sorted({r for r in coarse.values()}))
+              + " (see Deviations): every verdict that involves LES flights compares with a "
+              "field that resolves less of the turbulence at flight level than the paper's.", ""]
     L += [
           "| id | paper (where) | the paper says | ours | verdict | rule / note |",
           "|---|---|---|---|---|---|"]
@@ -366,8 +381,8 @@ def _deviations(plan, ws, modes, res) -> list:
             continue
         nt, nz, ny, nx = st["grid"]
         (x0, x1), (y0, y1), (z0, z1) = st["extent"]
-        small = nx * ny < 1024 * 512
-        L.append(f"- **LES {c}{' — NOT the paper' + chr(39) + 's LES' if small else ''}.** "
+        grid_note = _les_resolution(st)
+        L.append(f"- **LES {c}{' — ' + grid_note if grid_note else ''}.** "
                  f"Field {nx} x {ny} x {nz} points over {x1 - x0:.0f} x "
                  f"{y1 - y0:.0f} m, z up to {z1:.0f} m, {nt} snapshots; at {st['z10']:.1f} m "
                  f"U = {st['U10']:.2f} m/s, TI = {100 * st['TI10']:.1f} %; spin-up "
