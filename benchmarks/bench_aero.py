@@ -17,10 +17,7 @@ Columns (median of ``--repeat`` calls, BLAS pinned to one thread), all in ms:
 - FSI iter 1 mm: the same with ``wake_reuse_tol = 1e-3`` m (vertices moved <= 0.13 mm):
   the far wake's velocity is kept from the step's first solve; the first wake row is
   recomputed.
-- step grad / FSI iter grad: ``wake_reuse_tol = 0.05, far_wake_gradient=True``: the step's
-  first solve also computes the far wake's velocity gradient, later solves use the
-  first-order update (error ~1e-5 of the loads for the HALE's ~1 cm FSI corrections).
-- FSI iter grad+AIC: in addition ``aic_reuse_tol = 2e-3``: the LU and bound velocity
+- FSI iter 1 mm+AIC: in addition ``aic_reuse_tol = 2e-3``: the LU and bound velocity
   matrix of the step's first solve are reused for lattices within 2 mm of a rigid motion.
 - re-solve: an unchanged lattice solved again (all influence reused). Exact.
 - step direct / FSI iter direct: the coupled simulation's session-3 options
@@ -121,13 +118,11 @@ def bench(scale, wake_rows, repeat):
     exact.solve(last)
     row["same"] = _median_ms(lambda: exact.solve(last), repeat)
     for key, kw in (("fsi_1mm", dict(wake_reuse_tol=1e-3)),
-                    ("grad", dict(wake_reuse_tol=0.05, far_wake_gradient=True)),
-                    ("grad_aic", dict(wake_reuse_tol=0.05, far_wake_gradient=True,
-                                      aic_reuse_tol=2e-3)),
+                    ("fsi_1mm_aic", dict(wake_reuse_tol=1e-3, aic_reuse_tol=2e-3)),
                     ("fsi_dir", UVLM_DIRECT), ("fsi_def", UVLM_DEFAULTS)):
         s = _solver(lat, wake_rows, **kw)
         it = iter(bent)
-        if key in ("grad", "fsi_dir", "fsi_def"):
+        if key in ("fsi_dir", "fsi_def"):
             row["step_" + key] = _median_ms(lambda: s.step(next(it)), repeat)
         s.step(next(it))
         row[key] = _median_ms(lambda: s.solve(next(it)), repeat)
@@ -167,8 +162,7 @@ def main():
     print(f"machine: {machine()} (shared with other jobs while measured); one BLAS thread")
     bench(1, 5, 2)                          # compile / warm caches
     cols = [("step rigid", "rigid"), ("step flex", "flex"), ("FSI iter", "fsi"),
-            ("FSI iter 1 mm", "fsi_1mm"), ("step grad", "step_grad"),
-            ("FSI iter grad", "grad"), ("FSI iter grad+AIC", "grad_aic"),
+            ("FSI iter 1 mm", "fsi_1mm"), ("FSI iter 1 mm+AIC", "fsi_1mm_aic"),
             ("re-solve", "same"), ("step direct", "step_fsi_dir"),
             ("FSI iter direct", "fsi_dir"), ("step defaults", "step_fsi_def"),
             ("FSI iter defaults", "fsi_def")]

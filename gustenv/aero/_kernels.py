@@ -25,8 +25,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["induced_velocity", "normalwash_matrix", "grid_induced_velocity", "grid_velocity",
-           "grid_ring_influence", "grid_normalwash", "grid_velocity_gradient"]
+__all__ = ["induced_velocity", "normalwash_matrix", "grid_velocity_blocked",
+           "grid_normalwash_blocked", "grid_ring_velocity_blocked"]
 
 _INV_4PI = 1.0 / (4.0 * np.pi)
 
@@ -200,225 +200,6 @@ def _on_segment(px, py, pz, seg_a, seg_b, core, t):
     return -1
 
 
-@njit(**_OPTS)
-def grid_induced_velocity(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4,
-                          out):
-    """Velocity induced by vortex-lattice *grids*, sharing the work of each vertex.
-
-    Grid g has (rows[g]+1) × (cols[g]+1) vertices, flat and row-major from ``vert_off[g]`` in
-    ``verts``. ``g_span[a]`` is the circulation of the spanwise segment from vertex a to a+1
-    and ``g_chord[a]`` that of the chordwise segment from a to a + cols[g] + 1; both are zero
-    where there is no such segment (end of a row, last row), so each family is one long,
-    vectorisable loop. Per target, the distance to every vertex is computed once; a segment
-    then costs one division, with ``v = Γ/(4π) (|r1|+|r2|) / (|r1||r2|(|r1||r2| + r1·r2))
-    (r1 × r2)``, and the same core cut-off as :func:`induced_velocity`.
-
-    Parameters
-    ----------
-    targets : (nt, 3) float64
-        Points [m].
-    verts : (3, nv) float64
-        All grids' vertices [m], coordinate-major.
-    vert_off, rows, cols : (ng,) int64
-        Grid layout (see above).
-    g_span, g_chord : (nv,) float64
-        Net segment circulations [m²/s], indexed by the start vertex.
-    core : float
-        Cut-off radius [m].
-    rc4 : float
-        Fourth power of the smooth-core radius [m⁴] (0: hard cut-off only).
-    out : (nt, 3) float64
-        Velocity [m/s] added to in place.
-    """
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        for a in range(nv - 1):
-            k, cx, cy, cz = _pair(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1], rz[a + 1],
-                                  rn[a + 1], core, core2, rc4)
-            k *= g_span[a]
-            ux += k * cx
-            uy += k * cy
-            uz += k * cz
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-                b = a + st
-                k, cx, cy, cz = _pair(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
-                                      core, core2, rc4)
-                k *= g_chord[a]
-                ux += k * cx
-                uy += k * cy
-                uz += k * cz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-
-
-@njit(inline="always", **_OPTS)
-def _pair(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, core, core2, rc4):
-    """Unit-circulation segment from the target-to-end vectors r1, r2 and their norms."""
-    cx = r1y * r2z - r1z * r2y
-    cy = r1z * r2x - r1x * r2z
-    cz = r1x * r2y - r1y * r2x
-    c2 = cx * cx + cy * cy + cz * cz
-    d0x = r1x - r2x
-    d0y = r1y - r2y
-    d0z = r1z - r2z
-    l2 = d0x * d0x + d0y * d0y + d0z * d0z
-    ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-    nn = n1 * n2
-    den = nn * (nn + r1x * r2x + r1y * r2y + r1z * r2z)
-    k = ok * _INV_4PI * (n1 + n2) / (ok * den + (1.0 - ok))
-    if rc4 > 0.0:
-        k *= c2 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
-    return k, cx, cy, cz
-
-
-@njit(**_OPTS)
-def grid_ring_influence(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4,
-                        out, out_vel):
-    """Influence of unit-circulation rings laid out as grids: AIC and/or velocity matrix.
-
-    Surface g has a ring-vertex grid of (rows[g]+1) × (cols[g]+1) vertices (flat, row-major,
-    from ``vert_off[g]``) and rows[g] × cols[g] rings numbered from ``ring_off[g]``. Per
-    target the distance to every vertex is computed once, then every segment once, and each
-    ring gathers its four segments (leading +, trailing −, outer side +, inner side −): no
-    scatter, so every loop vectorises.
-
-    Parameters
-    ----------
-    targets : (nt, 3) float64
-        Points [m].
-    normals : (nt, 3) float64
-        Unit normals at the targets (used for ``out``).
-    verts : (3, nv) float64
-        Ring vertices [m], coordinate-major.
-    vert_off, rows, cols, ring_off : (ng,) int64
-        Layout (see above).
-    core : float
-        Cut-off radius [m].
-    rc4 : float
-        Fourth power of the smooth-core radius [m⁴] (0: hard cut-off only).
-    out : (nt, nr) float64 or (0, 0)
-        Normal-velocity influence [1/m], overwritten (skipped when empty).
-    out_vel : (nt, 3, nr) float64 or (0, 3, 0)
-        Velocity influence [1/m], overwritten (skipped when empty).
-
-    Returns
-    -------
-    hit : int
-        Index of the first target lying within ``core`` of a segment between its ends
-        (crossing or coincident surfaces), −1 if none; only checked when ``out`` is filled.
-    """
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    sx = np.zeros(nv)
-    sy = np.zeros(nv)
-    sz = np.zeros(nv)
-    hx = np.zeros(nv)
-    hy = np.zeros(nv)
-    hz = np.zeros(nv)
-    ks = np.zeros(nv)
-    kc = np.zeros(nv)
-    want_n = out.shape[0] > 0
-    want_v = out_vel.shape[0] > 0
-    hit = -1
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
-        for a in range(nv - 1):          # spanwise a -> a+1 (row ends: unused)
-            k, cx, cy, cz = _pair(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1], rz[a + 1],
-                                  rn[a + 1], core, core2, rc4)
-            ks[a] = k
-            sx[a] = k * cx
-            sy[a] = k * cy
-            sz[a] = k * cz
-        for g in range(rows.shape[0]):   # chordwise a -> a + cols + 1
-            st = cols[g] + 1
-            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-                b = a + st
-                k, cx, cy, cz = _pair(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
-                                      core, core2, rc4)
-                kc[a] = k
-                hx[a] = k * cx
-                hy[a] = k * cy
-                hz[a] = k * cz
-        nx = normals[t, 0]
-        ny = normals[t, 1]
-        nz = normals[t, 2]
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for i in range(rows[g]):
-                a0 = vert_off[g] + i * st
-                r0 = ring_off[g] + i * cols[g]
-                for j in range(cols[g]):
-                    a = a0 + j
-                    b = a + st
-                    wx = sx[a] - sx[b] + hx[a + 1] - hx[a]
-                    wy = sy[a] - sy[b] + hy[a + 1] - hy[a]
-                    wz = sz[a] - sz[b] + hz[a + 1] - hz[a]
-                    if want_n:
-                        out[t, r0 + j] = wx * nx + wy * ny + wz * nz
-                    if want_v:
-                        out_vel[t, 0, r0 + j] = wx
-                        out_vel[t, 1, r0 + j] = wy
-                        out_vel[t, 2, r0 + j] = wz
-        if want_n and hit < 0:
-            for g in range(rows.shape[0]):
-                st = cols[g] + 1
-                for i in range(rows[g] + 1):
-                    for j in range(cols[g] + 1):
-                        a = vert_off[g] + i * st + j
-                        if j < cols[g] and ks[a] == 0.0 and _near(rx[a], ry[a], rz[a], rx[a + 1],
-                                                                  ry[a + 1], rz[a + 1], core):
-                            hit = t
-                        if i < rows[g] and kc[a] == 0.0 and _near(rx[a], ry[a], rz[a],
-                                                                  rx[a + st], ry[a + st],
-                                                                  rz[a + st], core):
-                            hit = t
-    return hit
-
-
 @njit(inline="always", **_OPTS)
 def _near(r1x, r1y, r1z, r2x, r2y, r2z, core):
     """Is the target (at r1 from a, r2 from b) within ``core`` of the segment a–b itself?"""
@@ -432,275 +213,6 @@ def _near(r1x, r1y, r1z, r2x, r2y, r2z, core):
     ey = r1y - u * dy
     ez = r1z - u * dz
     return ex * ex + ey * ey + ez * ez <= core * core
-
-
-@njit(**_OPTS)
-def grid_velocity_gradient(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4,
-                           out, out_grad):
-    """Velocity and its gradient induced by vortex-lattice grids (layout and core as
-    :func:`grid_induced_velocity`).
-
-    For a segment a→b with ``v = k (r1 × r2)``, ``r1 = p − a``, ``r2 = p − b``: the cross
-    product changes as ``d(r1 × r2) = (r1 − r2) × dp`` and, with ``k = Γ/(4π) N / (P D)``,
-    ``N = |r1| + |r2|``, ``P = |r1||r2|``, ``D = P + r1·r2``, ``∇k = Γ/(4π) (α1 r1 + α2 r2)/(P D)``
-    with ``α_i = 1/|r_i| − N/|r_i|² − N P (|r_j|/|r_i| + 1)/(P D)`` — no division beyond one
-    reciprocal per vertex. The smooth core's factor f(|r1 × r2|²) is differentiated alike.
-    Inside the core both are zero.
-
-    Parameters
-    ----------
-    targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4
-        As :func:`grid_induced_velocity`.
-    out : (nt, 3) float64
-        Velocity [m/s], added to in place.
-    out_grad : (nt, 3, 3) float64
-        ``out_grad[t, i, j] = ∂v_i/∂p_j`` [1/s], added to in place.
-    """
-    if rc4 > 0.0:
-        _gradient_smooth(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4,
-                         out, out_grad)
-    else:
-        _gradient_hard(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out,
-                       out_grad)
-
-
-@njit(**_OPTS)
-def _gradient_hard(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out, out_grad):
-    """:func:`grid_velocity_gradient` with the hard cut-off only (no branch in the loop)."""
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    ng = rows.shape[0]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    # segment families: all spanwise (a → a+1) in one run, then each grid's chordwise
-    los = np.empty(ng + 1, dtype=np.int64)
-    his = np.empty(ng + 1, dtype=np.int64)
-    sts = np.empty(ng + 1, dtype=np.int64)
-    los[0] = 0
-    his[0] = nv - 1
-    sts[0] = 1
-    for g in range(ng):
-        los[g + 1] = vert_off[g]
-        his[g + 1] = vert_off[g] + rows[g] * (cols[g] + 1)
-        sts[g + 1] = cols[g] + 1
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    ri = np.empty(nv)
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            n = np.sqrt(ax * ax + ay * ay + az * az)
-            rn[v] = n
-            ri[v] = 1.0 / n
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        j00 = 0.0
-        j01 = 0.0
-        j02 = 0.0
-        j10 = 0.0
-        j11 = 0.0
-        j12 = 0.0
-        j20 = 0.0
-        j21 = 0.0
-        j22 = 0.0
-        for f in range(ng + 1):
-            st = sts[f]
-            l2s = ls if f == 0 else lc
-            gam = g_span if f == 0 else g_chord
-            for a in range(los[f], his[f]):
-                b = a + st
-                r1x = rx[a]
-                r1y = ry[a]
-                r1z = rz[a]
-                r2x = rx[b]
-                r2y = ry[b]
-                r2z = rz[b]
-                n1 = rn[a]
-                n2 = rn[b]
-                i1 = ri[a]
-                i2 = ri[b]
-                l2 = l2s[a]
-                cx = r1y * r2z - r1z * r2y
-                cy = r1z * r2x - r1x * r2z
-                cz = r1x * r2y - r1y * r2x
-                c2 = cx * cx + cy * cy + cz * cz
-                ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-                pp = n1 * n2
-                dd = pp + r1x * r2x + r1y * r2y + r1z * r2z
-                q0 = ok / (ok * pp * dd + (1.0 - ok))
-                nsum = n1 + n2
-                w = gam[a] * _INV_4PI * q0
-                k = w * nsum
-                e = nsum * pp * q0
-                al1 = w * (i1 - nsum * i1 * i1 - e * (n2 * i1 + 1.0))
-                al2 = w * (i2 - nsum * i2 * i2 - e * (n1 * i2 + 1.0))
-                gx = al1 * r1x + al2 * r2x
-                gy = al1 * r1y + al2 * r2y
-                gz = al1 * r1z + al2 * r2z
-                dx = r1x - r2x
-                dy = r1y - r2y
-                dz = r1z - r2z
-                ux += k * cx
-                uy += k * cy
-                uz += k * cz
-                j00 += cx * gx
-                j01 += cx * gy - k * dz
-                j02 += cx * gz + k * dy
-                j10 += cy * gx + k * dz
-                j11 += cy * gy
-                j12 += cy * gz - k * dx
-                j20 += cz * gx - k * dy
-                j21 += cz * gy + k * dx
-                j22 += cz * gz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-        out_grad[t, 0, 0] += j00
-        out_grad[t, 0, 1] += j01
-        out_grad[t, 0, 2] += j02
-        out_grad[t, 1, 0] += j10
-        out_grad[t, 1, 1] += j11
-        out_grad[t, 1, 2] += j12
-        out_grad[t, 2, 0] += j20
-        out_grad[t, 2, 1] += j21
-        out_grad[t, 2, 2] += j22
-
-
-@njit(**_OPTS)
-def _gradient_smooth(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out, out_grad):
-    """:func:`grid_velocity_gradient` with the smooth core (rc4 > 0)."""
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    ng = rows.shape[0]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    # segment families: all spanwise (a → a+1) in one run, then each grid's chordwise
-    los = np.empty(ng + 1, dtype=np.int64)
-    his = np.empty(ng + 1, dtype=np.int64)
-    sts = np.empty(ng + 1, dtype=np.int64)
-    los[0] = 0
-    his[0] = nv - 1
-    sts[0] = 1
-    for g in range(ng):
-        los[g + 1] = vert_off[g]
-        his[g + 1] = vert_off[g] + rows[g] * (cols[g] + 1)
-        sts[g + 1] = cols[g] + 1
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    ri = np.empty(nv)
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            n = np.sqrt(ax * ax + ay * ay + az * az)
-            rn[v] = n
-            ri[v] = 1.0 / n
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        j00 = 0.0
-        j01 = 0.0
-        j02 = 0.0
-        j10 = 0.0
-        j11 = 0.0
-        j12 = 0.0
-        j20 = 0.0
-        j21 = 0.0
-        j22 = 0.0
-        for f in range(ng + 1):
-            st = sts[f]
-            l2s = ls if f == 0 else lc
-            gam = g_span if f == 0 else g_chord
-            for a in range(los[f], his[f]):
-                b = a + st
-                r1x = rx[a]
-                r1y = ry[a]
-                r1z = rz[a]
-                r2x = rx[b]
-                r2y = ry[b]
-                r2z = rz[b]
-                n1 = rn[a]
-                n2 = rn[b]
-                i1 = ri[a]
-                i2 = ri[b]
-                l2 = l2s[a]
-                cx = r1y * r2z - r1z * r2y
-                cy = r1z * r2x - r1x * r2z
-                cz = r1x * r2y - r1y * r2x
-                c2 = cx * cx + cy * cy + cz * cz
-                ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-                pp = n1 * n2
-                dd = pp + r1x * r2x + r1y * r2y + r1z * r2z
-                q0 = ok / (ok * pp * dd + (1.0 - ok))
-                nsum = n1 + n2
-                w = gam[a] * _INV_4PI * q0
-                k = w * nsum
-                e = nsum * pp * q0
-                al1 = w * (i1 - nsum * i1 * i1 - e * (n2 * i1 + 1.0))
-                al2 = w * (i2 - nsum * i2 * i2 - e * (n1 * i2 + 1.0))
-                gx = al1 * r1x + al2 * r2x
-                gy = al1 * r1y + al2 * r2y
-                gz = al1 * r1z + al2 * r2z
-                dx = r1x - r2x
-                dy = r1y - r2y
-                dz = r1z - r2z
-                sq = 1.0 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
-                fc = c2 * sq
-                fp = 2.0 * k * rc4 * l2 * l2 * sq * sq * sq      # 2 k df/dc2; ∇c2/2 = c × d
-                gx = fc * gx + fp * (cy * dz - cz * dy)
-                gy = fc * gy + fp * (cz * dx - cx * dz)
-                gz = fc * gz + fp * (cx * dy - cy * dx)
-                k *= fc
-                ux += k * cx
-                uy += k * cy
-                uz += k * cz
-                j00 += cx * gx
-                j01 += cx * gy - k * dz
-                j02 += cx * gz + k * dy
-                j10 += cy * gx + k * dz
-                j11 += cy * gy
-                j12 += cy * gz - k * dx
-                j20 += cz * gx - k * dy
-                j21 += cz * gy + k * dx
-                j22 += cz * gz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-        out_grad[t, 0, 0] += j00
-        out_grad[t, 0, 1] += j01
-        out_grad[t, 0, 2] += j02
-        out_grad[t, 1, 0] += j10
-        out_grad[t, 1, 1] += j11
-        out_grad[t, 1, 2] += j12
-        out_grad[t, 2, 0] += j20
-        out_grad[t, 2, 1] += j21
-        out_grad[t, 2, 2] += j22
 
 
 @njit(**_OPTS)
@@ -724,154 +236,6 @@ def _grid_lengths(verts, vert_off, rows, cols):
             dz = verts[2, b] - verts[2, a]
             lc[a] = dx * dx + dy * dy + dz * dz
     return ls, lc
-
-
-@njit(inline="always", **_OPTS)
-def _pair_l(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, l2, core, core2, rc4):
-    """:func:`_pair` with the segment's squared length ``l2`` given (a per-segment constant)."""
-    cx = r1y * r2z - r1z * r2y
-    cy = r1z * r2x - r1x * r2z
-    cz = r1x * r2y - r1y * r2x
-    c2 = cx * cx + cy * cy + cz * cz
-    ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-    nn = n1 * n2
-    den = nn * (nn + r1x * r2x + r1y * r2y + r1z * r2z)
-    k = ok * _INV_4PI * (n1 + n2) / (ok * den + (1.0 - ok))
-    if rc4 > 0.0:
-        k *= c2 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
-    return k, cx, cy, cz
-
-
-@njit(**_OPTS)
-def grid_velocity(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out):
-    """:func:`grid_induced_velocity` with the segment lengths computed once per call rather
-    than once per target and segment (same arguments, same result to round-off)."""
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        for a in range(nv - 1):
-            k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1],
-                                    rz[a + 1], rn[a + 1], ls[a], core, core2, rc4)
-            k *= g_span[a]
-            ux += k * cx
-            uy += k * cy
-            uz += k * cz
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-                b = a + st
-                k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
-                                        lc[a], core, core2, rc4)
-                k *= g_chord[a]
-                ux += k * cx
-                uy += k * cy
-                uz += k * cz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-
-
-@njit(**_OPTS)
-def grid_normalwash(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4, out):
-    """AIC of unit-circulation rings laid out as grids (normal velocity only).
-
-    The normal-only counterpart of :func:`grid_ring_influence` (same layout, same result to
-    round-off): per target each segment's normal-wash is computed once and every ring
-    gathers its four sides. ``out`` (nt, nr) [1/m] is overwritten.
-
-    Returns
-    -------
-    hit : int
-        Index of the first target lying within ``core`` of a segment between its ends
-        (crossing or coincident surfaces), −1 if none.
-    """
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    ws = np.zeros(nv)
-    wc = np.zeros(nv)
-    hit = -1
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        nx = normals[t, 0]
-        ny = normals[t, 1]
-        nz = normals[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
-        zero = 0.0
-        for a in range(nv - 1):
-            k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1],
-                                    rz[a + 1], rn[a + 1], ls[a], core, core2, rc4)
-            ws[a] = k * (cx * nx + cy * ny + cz * nz)
-            zero += (k == 0.0) * 1.0
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-                b = a + st
-                k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
-                                        lc[a], core, core2, rc4)
-                wc[a] = k * (cx * nx + cy * ny + cz * nz)
-                zero += (k == 0.0) * 1.0
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for i in range(rows[g]):
-                a0 = vert_off[g] + i * st
-                r0 = ring_off[g] + i * cols[g]
-                for j in range(cols[g]):
-                    a = a0 + j
-                    out[t, r0 + j] = ws[a] - ws[a + st] + wc[a + 1] - wc[a]
-        if zero > 0.0 and hit < 0:
-            for g in range(rows.shape[0]):
-                st = cols[g] + 1
-                for i in range(rows[g] + 1):
-                    for j in range(cols[g] + 1):
-                        a = vert_off[g] + i * st + j
-                        if j < cols[g] and _near(rx[a], ry[a], rz[a], rx[a + 1], ry[a + 1],
-                                                 rz[a + 1], core):
-                            hit = t
-                        if i < rows[g] and _near(rx[a], ry[a], rz[a], rx[a + st], ry[a + st],
-                                                 rz[a + st], core):
-                            hit = t
-    return hit
 
 
 _BLOCK = 16      # targets per SIMD block of the *_blocked kernels
@@ -947,9 +311,15 @@ def _block_pairs(R, a0, a1, step, g, l2, core, core2, rc4, ux, uy, uz):
 
 @njit(**_OPTS)
 def grid_velocity_blocked(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out):
-    """:func:`grid_velocity` vectorised over blocks of 16 targets (same arguments, same
-    result to round-off, ~2.5x faster on AVX2): per block the relative vectors to every
-    vertex are formed once, then every segment is evaluated for the 16 targets at once.
+    """Velocity induced by vortex-lattice *grids*, accumulated into ``out`` (nt, 3) [m/s].
+
+    Grid g has (rows[g]+1) × (cols[g]+1) vertices, flat and row-major from ``vert_off[g]`` in
+    ``verts`` (3, nv) [m]. ``g_span[a]`` is the net circulation [m²/s] of the spanwise segment
+    from vertex a to a+1 and ``g_chord[a]`` that of the chordwise segment from a to
+    a + cols[g] + 1; both are zero where there is no such segment (end of a row, last row).
+    Targets go in blocks of 16: per block the relative vectors to every vertex are formed
+    once, then every segment is evaluated for the 16 targets at once (vectorised), with the
+    cut-off ``core`` [m] and smooth core ``rc4`` = r_c⁴ [m⁴] of the module docstring.
     """
     nv = verts.shape[1]
     core2 = core * core
@@ -992,8 +362,20 @@ def _block_normalwash(R, N, a0, a1, step, l2, core, core2, rc4, w, zero):
 @njit(**_OPTS)
 def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4,
                             out):
-    """:func:`grid_normalwash` vectorised over blocks of 16 targets (same arguments, result
-    and crossing report)."""
+    """AIC of unit-circulation rings laid out as grids, overwritten into ``out`` (nt, nr) [1/m].
+
+    Surface g has a ring-vertex grid laid out as in :func:`grid_velocity_blocked` and
+    rows[g] × cols[g] rings numbered from ``ring_off[g]``; ``out[t, r]`` is the velocity along
+    ``normals[t]`` induced at ``targets[t]`` by ring r of unit circulation. Per block of 16
+    targets each segment's normal-wash is computed once and every ring gathers its four
+    sides (leading +, trailing −, outer side +, inner side −).
+
+    Returns
+    -------
+    hit : int
+        Index of the first target lying within ``core`` of a segment between its ends
+        (crossing or coincident surfaces), −1 if none.
+    """
     nv = verts.shape[1]
     core2 = core * core
     ls, lc = _grid_lengths(verts, vert_off, rows, cols)
@@ -1062,10 +444,9 @@ def _block_segment_velocity(R, a0, a1, step, l2, core, core2, rc4, w):
 @njit(**_OPTS)
 def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, core, rc4,
                                out_vel_t):
-    """The velocity matrix of :func:`grid_ring_influence`, transposed: ``out_vel_t``
-    (nr, 3, nt) [1/m], overwritten (ring, component, target; the same values to round-off),
-    vectorised over blocks of 16 targets (the ring gather then writes 16 contiguous
-    targets at a time)."""
+    """Velocity per unit ring circulation (layout of :func:`grid_normalwash_blocked`),
+    overwritten into ``out_vel_t`` (nr, 3, nt) [1/m] (ring, component, target), vectorised
+    over blocks of 16 targets (the ring gather writes 16 contiguous targets at a time)."""
     nv = verts.shape[1]
     core2 = core * core
     ls, lc = _grid_lengths(verts, vert_off, rows, cols)

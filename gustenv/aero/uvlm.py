@@ -31,7 +31,7 @@ from gustenv.aero.circulation import (BoundSystem, segment_gamma, velocity_from_
                                       wake_strip_segments)
 from gustenv.aero.farfield import PRECISIONS, far_wake_velocity, pack_far_wake, pack_lattice
 from gustenv.aero.forces import AeroResult, compute_loads
-from gustenv.aero import _fastpath, _kernels
+from gustenv.aero import _fastpath
 from gustenv.aero.lattice import Lattice
 from gustenv.aero.nearfield import pack_extended, pack_near
 from gustenv.aero.refined import RefinedBound
@@ -112,14 +112,6 @@ class UVLM:
         it was (error ≤ tol / the row length, 0.25 m on the HALE, of the row's velocity);
         FSI sub-iterations move the HALE's lattice by 0.1 mm, then 0.01 mm. None (default):
         recomputed at every solve — exact.
-    far_wake_gradient : bool
-        With ``wake_reuse_tol`` > 0: also compute the gradient of the far wake's velocity at
-        the targets when it is evaluated (the step's first solve), and let later solves of
-        the step use the first-order update ``v + ∇v · δx`` instead of the constant ``v``.
-        The error drops from ``|δx| |∇v|`` to ``|δx|² |∇∇v| / 2`` (measured in
-        ``tests/aero/test_fast_paths.py``; on a recorded HALE FSI step with δx up to 8.6 mm the
-        nodal loads stay within 1.5e-5 of the exact solves); the evaluation costs ~2× the
-        plain one. False (default): constant reuse.
     far_wake_opening : float
         θ ≥ 0. The far wake (rows ≥ 1) acts on each block of 16 targets through a row
         hierarchy: a run of ring rows whose streamwise length is at most θ times its
@@ -178,7 +170,7 @@ class UVLM:
                  gamma_dot_order: int = 2, aic_reuse_tol: float | None = 0.0,
                  velocity_reuse_tol: float | None = None, aic_normal_tol: float | None = None,
                  near_wake_reuse_tol: float | None = None,
-                 wake_reuse_tol: float | None = 0.0, far_wake_gradient: bool = False,
+                 wake_reuse_tol: float | None = 0.0,
                  far_wake_opening: float = 0.0, far_wake_precision: str = "double",
                  lu_refinement: int = 6, bound_solver: str = "direct",
                  refine_tol: float = 1e-4, anchor_tol: float | None = 1e-3,
@@ -231,7 +223,6 @@ class UVLM:
         self.near_reuse_tol = (None if near_wake_reuse_tol is None
                                else float(near_wake_reuse_tol))
         self._near = None            # (step id, targets, first-row velocity) of this step
-        self.far_wake_gradient = bool(far_wake_gradient)
         if not (np.isfinite(far_wake_opening) and far_wake_opening >= 0.0):
             raise ValueError(f"far_wake_opening must be finite and >= 0; got "
                              f"{far_wake_opening!r}")
@@ -244,7 +235,7 @@ class UVLM:
         self.far_wake_full = 0       # far-wake evaluations at all targets / at moved ones
         self.far_wake_partial = 0
         self._step_id = 0
-        self._far = None             # (step id, targets, far-wake velocity, gradient or None)
+        self._far = None             # (step id, targets, far-wake velocity)
 
     # ------------------------------------------------------------------ helpers
     def _check_lattice(self, lattice):
@@ -433,33 +424,19 @@ class UVLM:
         tol = self.wake_reuse_tol
         if tol is not None and c is not None and c[0] == self._step_id \
                 and c[1].shape == targets.shape:
-            if c[3] is not None:
-                d = targets - c[1]
-                if np.max(np.abs(d)) <= tol:
-                    return c[2] + np.einsum("tij,tj->ti", c[3], d)
-            else:
-                # per target: reuse where it moved <= tol, recompute only the others
-                moved = _fastpath.moved_points(targets, c[1], tol)
-                if moved.size == 0:
-                    return c[2]
-                if moved.size < targets.shape[0]:
-                    sub = np.ascontiguousarray(targets[moved])
-                    c[1][moved] = sub
-                    c[2][moved] = self._far_velocity_at(sub, surf[moved])
-                    self.far_wake_partial += 1
-                    return c[2].copy()
-        grad = None
-        if self.far_wake_gradient and tol:
-            packed = wake_grids(self.wakes, "far")
-            v = np.zeros((targets.shape[0], 3))
-            grad = np.zeros((targets.shape[0], 3, 3))
-            if packed[2].size and targets.shape[0]:
-                _kernels.grid_velocity_gradient(np.ascontiguousarray(targets), *packed,
-                                                self.core, self.rc ** 4, v, grad)
-        else:
-            v = self._far_velocity_at(targets, surf)
+            # per target: reuse where it moved <= tol, recompute only the others
+            moved = _fastpath.moved_points(targets, c[1], tol)
+            if moved.size == 0:
+                return c[2]
+            if moved.size < targets.shape[0]:
+                sub = np.ascontiguousarray(targets[moved])
+                c[1][moved] = sub
+                c[2][moved] = self._far_velocity_at(sub, surf[moved])
+                self.far_wake_partial += 1
+                return c[2].copy()
+        v = self._far_velocity_at(targets, surf)
         self.far_wake_full += 1
-        self._far = (self._step_id, targets.copy(), v, grad)
+        self._far = (self._step_id, targets.copy(), v)
         return v.copy()
 
     def _far_velocity_at(self, targets, surf):

@@ -132,7 +132,7 @@ def _net(w: "Wake"):
 
 
 def wake_grids(wakes, part: str = "all") -> tuple:
-    """All wakes packed for :func:`gustenv.aero._kernels.grid_velocity`.
+    """All wakes packed for :func:`gustenv.aero._kernels.grid_velocity_blocked`.
 
     Parameters
     ----------
@@ -182,8 +182,7 @@ def velocity_from_grids(targets: np.ndarray, packed: tuple, core: float,
     """Velocity (nt, 3) [m/s] at ``targets`` induced by packed wake grids (:func:`wake_grids`).
 
     ``core`` is the hard cut-off radius [m], ``rc`` the smooth (Vatistas) core radius [m].
-    Evaluated by :func:`~gustenv.aero._kernels.grid_velocity_blocked` (equal to
-    :func:`~gustenv.aero._kernels.grid_velocity` to round-off).
+    Evaluated by :func:`~gustenv.aero._kernels.grid_velocity_blocked`.
     """
     if out is None:
         out = np.zeros((targets.shape[0], 3))

@@ -1,8 +1,8 @@
 """The fast paths of the solver against their slow, obviously-correct references: the
-normal-only AIC, vertex-sharing velocity and velocity-gradient kernels, the numba lattice
-geometry, control deflection and load kernels, LU refinement (exact to round-off), and the
-two explicit approximations (first-order far wake, AIC reuse for a deforming lattice) with
-their measured errors."""
+blocked grid kernels (AIC, velocity matrix, wake velocity), the numba lattice geometry,
+control deflection and load kernels, LU refinement (exact to round-off), and the two
+explicit approximations (far-wake reuse, AIC reuse for a deforming lattice) with their
+measured errors."""
 
 import numpy as np
 import pytest
@@ -39,40 +39,13 @@ def _packed(grids):
     return verts, off, rows, cols
 
 
-@pytest.mark.parametrize("rc", [0.0, 0.1])
-def test_velocity_gradient_kernel_matches_finite_differences(rc):
-    """∂v/∂p of two random warped wakes (hard core; 0.1 m Vatistas core) equals central finite
-    differences of the velocity kernel (h = 1e-6 m; 1e-7 relative), and its velocity equals
-    the plain kernel (1e-12)."""
-    rng = np.random.default_rng(11)
-    wakes = []
-    for k, n in ((5, 4), (2, 3)):
-        w = Wake("w", n, None)
-        w.vertices = _random_grid(rng, k, n, z=0.5 * len(wakes))
-        w.gamma = rng.standard_normal((k, n))
-        wakes.append(w)
-    pk = wake_grids(wakes)
-    t = rng.uniform(-1, 5, (25, 3))
-    v = np.zeros((25, 3))
-    grad = np.zeros((25, 3, 3))
-    _kernels.grid_velocity_gradient(t, *pk, 1e-6, rc**4, v, grad)
-    np.testing.assert_allclose(v, velocity_from_grids(t, pk, 1e-6, rc=rc), rtol=1e-12,
-                               atol=1e-13)
-    h = 1e-6
-    fd = np.zeros_like(grad)
-    for j in range(3):
-        e = np.zeros(3)
-        e[j] = h
-        fd[:, :, j] = (velocity_from_grids(t + e, pk, 1e-6, rc=rc)
-                       - velocity_from_grids(t - e, pk, 1e-6, rc=rc)) / (2 * h)
-    np.testing.assert_allclose(grad, fd, rtol=0, atol=1e-7 * np.abs(grad).max())
-
-
-def test_grid_velocity_and_normalwash_match_reference():
-    """The hoisted-length velocity kernel equals the ring-by-ring NumPy reference and the
-    blocked kernel equals it (1e-12, accumulating into ``out``), and the
-    normal-only AIC kernel equals the reference AIC and the 3-component kernel (1e-11); a
-    target on a bound segment is reported as a crossing."""
+def test_grid_kernels_match_reference():
+    """The blocked grid kernels equal the ring-by-ring NumPy reference on two packed random
+    warped grids (Katz & Plotkin 2001, eq. 10.115, in ``_reference``): the AIC (1e-11), the
+    velocity matrix per unit ring circulation and the wake-grid velocity (15 targets: one
+    padded block; 40: two full blocks and a partial one; hard and 0.05 m smooth core;
+    accumulating into ``out``, 1e-11); a target on a bound segment is reported as a
+    crossing, with its index."""
     rng = np.random.default_rng(12)
     grids = [_random_grid(rng, 2, 3), _random_grid(rng, 3, 2, z=2.0)]
     verts, off, rows, cols = _packed(grids)
@@ -82,30 +55,22 @@ def test_grid_velocity_and_normalwash_match_reference():
     nrm = rng.standard_normal((15, 3))
     nrm /= np.linalg.norm(nrm, axis=1)[:, None]
     aic = np.empty((15, 12))
-    assert _kernels.grid_normalwash(t, nrm, verts, off, rows, cols, ring_off, 1e-6, 0.0,
-                                    aic) == -1
+    assert _kernels.grid_normalwash_blocked(t, nrm, verts, off, rows, cols, ring_off, 1e-6,
+                                            0.0, aic) == -1
     np.testing.assert_allclose(aic, ring_aic_reference(t, nrm, rings, 1e-6), rtol=1e-11,
                                atol=1e-12)
-    ref = np.empty((15, 12))
-    _kernels.grid_ring_influence(t, nrm, verts, off, rows, cols, ring_off, 1e-6, 0.0, ref,
-                                 np.zeros((0, 3, 0)))
-    np.testing.assert_allclose(aic, ref, rtol=1e-12, atol=1e-13)
-    for nt, rc4 in ((15, 0.0), (40, 0.0), (40, 0.05 ** 4)):  # velocity matrix, blocked
+    for nt, rc in ((15, 0.0), (40, 0.0), (40, 0.05)):
         tt = rng.uniform(-1, 4, (nt, 3))
-        vel = np.empty((nt, 3, 12))
-        _kernels.grid_ring_influence(tt, np.zeros((nt, 3)), verts, off, rows, cols, ring_off,
-                                     1e-6, rc4, np.zeros((0, 0)), vel)
-        blk_vel = np.empty((12, 3, nt))                      # (ring, component, target)
-        _kernels.grid_ring_velocity_blocked(tt, verts, off, rows, cols, ring_off, 1e-6, rc4,
-                                            blk_vel)
-        np.testing.assert_allclose(blk_vel.transpose(2, 1, 0), vel, rtol=1e-12, atol=1e-13)
-    blk = np.empty((15, 12))
-    assert _kernels.grid_normalwash_blocked(t, nrm, verts, off, rows, cols, ring_off, 1e-6,
-                                            0.0, blk) == -1
-    np.testing.assert_allclose(blk, aic, rtol=1e-12, atol=1e-13)
+        vel = np.empty((12, 3, nt))                          # (ring, component, target)
+        _kernels.grid_ring_velocity_blocked(tt, verts, off, rows, cols, ring_off, 1e-6,
+                                            rc ** 4, vel)
+        for r in range(12):
+            g = np.zeros(12)
+            g[r] = 1.0
+            np.testing.assert_allclose(vel[r].T, ring_velocity_reference(tt, rings, g, 1e-6,
+                                                                         rc),
+                                       rtol=1e-11, atol=1e-12)
     on = 0.5 * (grids[1][1, 0] + grids[1][1, 1])[None]
-    assert _kernels.grid_normalwash(on, nrm[:1], verts, off, rows, cols, ring_off, 1e-6, 0.0,
-                                    np.empty((1, 12))) == 0
     two = np.concatenate([t[:3], on])                       # the crossing is target 3
     assert _kernels.grid_normalwash_blocked(two, np.concatenate([nrm[:3], nrm[:1]]), verts,
                                             off, rows, cols, ring_off, 1e-6, 0.0,
@@ -113,21 +78,14 @@ def test_grid_velocity_and_normalwash_match_reference():
     w = Wake("w", 3, None)
     w.vertices = grids[0]
     w.gamma = rng.standard_normal((2, 3))
-    out = np.zeros((15, 3))
     pk = wake_grids([w])
-    _kernels.grid_velocity(t, *pk, 1e-6, 0.0, out)
-    np.testing.assert_allclose(out, ring_velocity_reference(t, _rings(w.vertices),
-                                                            w.gamma.reshape(-1), 1e-6),
-                               rtol=1e-11, atol=1e-12)
-    # the 16-target blocked kernel: 15 (one padded block) and 40 targets (two full blocks
-    # and a partial one), plain and smooth core
     for nt in (15, 40):
         tt = rng.uniform(-1, 4, (nt, 3))
-        for rc4 in (0.0, 0.05 ** 4):
-            a, b = np.zeros((nt, 3)), np.ones((nt, 3))
-            _kernels.grid_velocity(tt, *pk, 1e-6, rc4, a)
-            _kernels.grid_velocity_blocked(tt, *pk, 1e-6, rc4, b)
-            np.testing.assert_allclose(b - 1.0, a, rtol=1e-12, atol=1e-13)
+        for rc in (0.0, 0.05):
+            out = np.ones((nt, 3))
+            _kernels.grid_velocity_blocked(tt, *pk, 1e-6, rc ** 4, out)
+            ref = ring_velocity_reference(tt, _rings(w.vertices), w.gamma.reshape(-1), 1e-6, rc)
+            np.testing.assert_allclose(out - 1.0, ref, rtol=1e-11, atol=1e-12)
 
 
 def _geometry_reference(lat):
@@ -268,24 +226,21 @@ def test_lu_refinement_equals_direct_factorisation():
     assert s1.system.refinements >= 1 and s2.system.refinements == 0
 
 
-def test_far_wake_gradient_beats_constant_reuse():
-    """Far-wake reuse within a step over a 5 mm (tip) bend, tolerance 1 cm: the first-order
-    update (far_wake_gradient) is within 5e-6 of the exact total force (measured 2.3e-6; 9.1e-6
-    for a 1 cm bend: quadratic), the constant reuse only within 1e-3 (measured 2.7e-4; 5.3e-4
-    for 1 cm: linear) — the error drops from |δx||∇v| to |δx|²|∇∇v|/2."""
+def test_far_wake_constant_reuse_bounded_error():
+    """Far-wake reuse within a step over a 5 mm (tip) bend, tolerance 1 cm: the step's first
+    far-wake velocity kept at the bent targets puts the total force within 1e-3 of the
+    exact solve (measured 2.7e-4; 5.3e-4 for 1 cm: linear in the bend, ``|δx| |∇v|``), and
+    it is an approximation (error > 0)."""
     lat, exact = _setup(wake_reuse_tol=None)
-    _, lin = _setup(wake_reuse_tol=1e-2, far_wake_gradient=True)
     _, const = _setup(wake_reuse_tol=1e-2)
     bent = _bent(lat, 5e-3 / 4.0)                  # 5 mm at the wing tips (y = ±2 m)
     out = {}
-    for k, s in (("exact", exact), ("lin", lin), ("const", const)):
+    for k, s in (("exact", exact), ("const", const)):
         s.advance()
         s.solve(lat)
         out[k] = s.solve(bent).force
-    ref = np.linalg.norm(out["exact"])
-    e_lin = np.linalg.norm(out["lin"] - out["exact"]) / ref
-    e_const = np.linalg.norm(out["const"] - out["exact"]) / ref
-    assert 0 < e_lin <= 5e-6 and e_const <= 1e-3 and e_lin < 0.05 * e_const
+    e_const = np.linalg.norm(out["const"] - out["exact"]) / np.linalg.norm(out["exact"])
+    assert 0 < e_const <= 1e-3
 
 
 def test_positive_aic_reuse_tolerance_bounded_error():

@@ -126,37 +126,6 @@ def test_grid_kernel_matches_segments_and_reference():
     np.testing.assert_allclose(parts, grid, rtol=1e-12, atol=1e-13)
 
 
-def test_grid_ring_influence_matches_reference():
-    """Grid AIC and velocity matrix (two packed random warped grids, 2×3 and 3×2 rings) equal
-    the ring-by-ring NumPy reference (1e-11); no crossing is reported for off-lattice points,
-    and a point on a bound segment is reported."""
-    rng = np.random.default_rng(5)
-    grids = [_random_grid(rng, 2, 3), _random_grid(rng, 3, 2) + [0.0, 0.0, 2.0]]
-    verts = _cm(np.concatenate([P.reshape(-1, 3) for P in grids]))
-    off = np.array([0, 12], dtype=np.int64)
-    rows = np.array([2, 3], dtype=np.int64)
-    cols = np.array([3, 2], dtype=np.int64)
-    ring_off = np.array([0, 6], dtype=np.int64)
-    rings = np.concatenate([_rings(P) for P in grids])
-    targets = rng.uniform(-1, 4, (15, 3))
-    normals = rng.standard_normal((15, 3))
-    normals /= np.linalg.norm(normals, axis=1)[:, None]
-    aic = np.empty((15, 12))
-    vel = np.empty((15, 3, 12))
-    assert _kernels.grid_ring_influence(targets, normals, verts, off, rows, cols, ring_off,
-                                        1e-6, 0.0, aic, vel) == -1
-    np.testing.assert_allclose(aic, ring_aic_reference(targets, normals, rings, 1e-6),
-                               rtol=1e-11, atol=1e-12)
-    for r in range(12):
-        g = np.zeros(12)
-        g[r] = 1.0
-        np.testing.assert_allclose(vel[:, :, r], ring_velocity_reference(targets, rings, g, 1e-6),
-                                   rtol=1e-11, atol=1e-12)
-    on = 0.5 * (grids[1][1, 0] + grids[1][1, 1])[None]     # midpoint of a bound segment
-    assert _kernels.grid_ring_influence(on, normals[:1], verts, off, rows, cols, ring_off,
-                                        1e-6, 0.0, np.empty((1, 12)), np.zeros((0, 3, 0))) == 0
-
-
 def test_smooth_core_vatistas_profile_and_reference():
     """Smooth core r_c = 0.1 m: a segment 2e4 long induces Γ h / (2π sqrt(h⁴ + r_c⁴)) at
     h = 0.05, 0.1, 0.3 m from its middle (Vatistas 1991, n = 2; 1e-8), and the segment and
