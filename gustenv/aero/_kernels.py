@@ -1,6 +1,8 @@
 """Numba kernels of the vortex lattice: Biot–Savart of straight segments and the AIC.
 
-Every kernel takes flat float64 arrays (no Python objects), works on a whole batch of targets
+The segment law is written once, :func:`segment_law` (generic over float64 and float32);
+the segment-list kernels, the blocked grid kernels here and the far-wake kernel of
+:mod:`gustenv.aero.farfield` all call it. Every kernel takes flat float64 arrays (no Python objects), works on a whole batch of targets
 and sources in one call, and is compiled once per machine (``cache=True``). Sources are laid
 out coordinate-major, (3, ns), and the inner loop over sources is branch-free, so LLVM
 vectorises it (``fastmath``, ``error_model="numpy"``: no zero-division checks). The vortex lattice
@@ -25,7 +27,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["induced_velocity", "normalwash_matrix", "grid_velocity_blocked",
+__all__ = ["segment_law", "block_segment", "accumulate_segments", "BLOCK",
+           "induced_velocity", "normalwash_matrix", "grid_velocity_blocked",
            "grid_normalwash_blocked", "grid_ring_velocity_blocked"]
 
 _INV_4PI = 1.0 / (4.0 * np.pi)
@@ -33,36 +36,89 @@ _INV_4PI = 1.0 / (4.0 * np.pi)
 
 _OPTS = dict(cache=True, fastmath=True, error_model="numpy")
 
+#: Targets per SIMD block of the blocked kernels (and of :mod:`gustenv.aero.farfield`).
+BLOCK = 16
+
 
 @njit(inline="always", **_OPTS)
-def _segment(px, py, pz, ax, ay, az, bx, by, bz, core2, rc4):
-    """Biot–Savart of a unit segment a→b at p: (k, cx, cy, cz) with velocity k·c."""
+def segment_law(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, g, cut, smooth, core, zero):
+    """The Biot–Savart law of a straight vortex segment a → b at a point p — the one
+    implementation every evaluator calls, in the dtype of its arguments (float64 or float32).
+
+    From r1 = p − a, r2 = p − b and their norms n1, n2 [m]: ``(k, cx, cy, cz)`` with the
+    induced velocity k·c [m/s], c = r1 × r2, ``k = g (n1 + n2) / (n1 n2 (n1 n2 + r1·r2))``
+    and g = Γ/4π [m²/s] (Katz & Plotkin 2001, eq. 10.115, in this form). Beside the segment
+    (r1·r2 < 0) ``n1 n2 + r1·r2`` cancels, so there it is taken as ``|c|² / (n1 n2 − r1·r2)``
+    (the same number: ``(n1 n2)² − (r1·r2)² = |c|²``). Zero inside the hard cut-off:
+    ``|c|² ≤ cut`` (cut = core² |r0|², r0 = b − a) or an end within ``core`` [m];
+    ``smooth`` = r_c⁴ |r0|⁴ > 0 applies the Vatistas factor (module docstring). ``zero`` is
+    0 in the evaluation dtype."""
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    nn = n1 * n2
+    dot = r1x * r2x + r1y * r2y + r1z * r2z
+    beside = dot < zero
+    num = (n1 + n2) * (nn - dot) if beside else n1 + n2
+    den = nn * (c2 if beside else nn + dot)
+    ok = (c2 > cut) & (min(n1, n2) > core)
+    k = g * num / den if ok else zero
+    if smooth > zero:
+        k = k * c2 / np.sqrt(c2 * c2 + smooth) if ok else zero
+    return k, cx, cy, cz
+
+
+@njit(inline="always", **_OPTS)
+def _segment(px, py, pz, ax, ay, az, bx, by, bz, core, rc4):
+    """:func:`segment_law` of a unit segment a→b at p (float64): (k, cx, cy, cz)."""
     r1x = px - ax
     r1y = py - ay
     r1z = pz - az
     r2x = px - bx
     r2y = py - by
     r2z = pz - bz
-    r0x = r1x - r2x
-    r0y = r1y - r2y
-    r0z = r1z - r2z
-    cx = r1y * r2z - r1z * r2y
-    cy = r1z * r2x - r1x * r2z
-    cz = r1x * r2y - r1y * r2x
-    c2 = cx * cx + cy * cy + cz * cz
-    n1s = r1x * r1x + r1y * r1y + r1z * r1z
-    n2s = r2x * r2x + r2y * r2y + r2z * r2z
-    l2 = r0x * r0x + r0y * r0y + r0z * r0z
-    ok = (c2 > core2 * l2) * (n1s > core2) * (n2s > core2) * 1.0
-    # inside the core every denominator is replaced by 1 (branch-free select), so k = 0
-    n1s = ok * n1s + (1.0 - ok)
-    n2s = ok * n2s + (1.0 - ok)
-    c2 = ok * c2 + (1.0 - ok)
-    k = ok * _INV_4PI * ((r0x * r1x + r0y * r1y + r0z * r1z) / np.sqrt(n1s)
-                         - (r0x * r2x + r0y * r2y + r0z * r2z) / np.sqrt(n2s)) / c2
-    if rc4 > 0.0:
-        k *= c2 / np.sqrt(c2 * c2 + rc4 * l2 * l2)
-    return k, cx, cy, cz
+    dx = bx - ax
+    dy = by - ay
+    dz = bz - az
+    l2 = dx * dx + dy * dy + dz * dz
+    return segment_law(r1x, r1y, r1z, np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z),
+                       r2x, r2y, r2z, np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z),
+                       _INV_4PI, core * core * l2, rc4 * l2 * l2, core, 0.0)
+
+
+@njit(inline="always", **_OPTS)
+def block_segment(R, a, b, j, g, cut, smooth, core, zero):
+    """:func:`segment_law` of the segment a → b at target j of a block, whose relative
+    vectors (x, y, z, |r|) from every vertex are ``R`` (nv, 4, BLOCK) in the evaluation
+    dtype."""
+    return segment_law(R[a, 0, j], R[a, 1, j], R[a, 2, j], R[a, 3, j], R[b, 0, j],
+                       R[b, 1, j], R[b, 2, j], R[b, 3, j], g, cut, smooth, core, zero)
+
+
+@njit(inline="always", **_OPTS)
+def accumulate_segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
+    """Add the velocity of the segments a → a + step, a in [a0, a1) (circulation ga[a],
+    cut-off la[a] = core² l², smooth core lr[a] = rc⁴ l⁴), at one block of targets to
+    (ux, uy, uz) (BLOCK,); all arithmetic in R's dtype, i4p = 1/4π and ``zero`` in it. The
+    smooth core takes its own loop so the plain one vectorises."""
+    for a in range(a0, a1):
+        g = ga[a]
+        if g == zero:
+            continue
+        g = g * i4p
+        if rc4 > 0.0:
+            for j in range(BLOCK):
+                k, cx, cy, cz = block_segment(R, a, a + step, j, g, la[a], lr[a], core, zero)
+                ux[j] += k * cx
+                uy[j] += k * cy
+                uz[j] += k * cz
+        else:
+            for j in range(BLOCK):
+                k, cx, cy, cz = block_segment(R, a, a + step, j, g, la[a], zero, core, zero)
+                ux[j] += k * cx
+                uy[j] += k * cy
+                uz[j] += k * cz
 
 
 @njit(**_OPTS)
@@ -103,7 +159,7 @@ def induced_velocity(targets, seg_a, seg_b, gamma, core, rc4, out):
         uz = 0.0
         for s in range(ns):
             k, cx, cy, cz = _segment(px, py, pz, ax[s], ay[s], az[s], bx[s], by[s], bz[s],
-                                     core2, rc4)
+                                     core, rc4)
             k *= gamma[s]
             ux += k * cx
             uy += k * cy
@@ -163,7 +219,7 @@ def normalwash_matrix(targets, normals, seg_a, seg_b, ring_p, ring_m, core, rc4,
         zero = 0
         for s in range(ns):
             k, cx, cy, cz = _segment(px, py, pz, ax[s], ay[s], az[s], bx[s], by[s], bz[s],
-                                     core2, rc4)
+                                     core, rc4)
             w[s] = k * (cx * nx + cy * ny + cz * nz)
             zero += k == 0.0
         for s in range(ns):
@@ -181,22 +237,10 @@ def normalwash_matrix(targets, normals, seg_a, seg_b, ring_p, ring_m, core, rc4,
 @njit(**_OPTS)
 def _on_segment(px, py, pz, seg_a, seg_b, core, t):
     """``t * ns + s`` for the first segment s that passes within ``core`` of p, else −1."""
-    ns = seg_a.shape[1]
-    for s in range(ns):
-        dx = seg_b[0, s] - seg_a[0, s]
-        dy = seg_b[1, s] - seg_a[1, s]
-        dz = seg_b[2, s] - seg_a[2, s]
-        l2 = dx * dx + dy * dy + dz * dz
-        qx = px - seg_a[0, s]
-        qy = py - seg_a[1, s]
-        qz = pz - seg_a[2, s]
-        u = (qx * dx + qy * dy + qz * dz) / l2 if l2 > 0.0 else 0.0
-        u = min(max(u, 0.0), 1.0)
-        ex = qx - u * dx
-        ey = qy - u * dy
-        ez = qz - u * dz
-        if ex * ex + ey * ey + ez * ez <= core * core:
-            return t * ns + s
+    for s in range(seg_a.shape[1]):
+        if _near(px - seg_a[0, s], py - seg_a[1, s], pz - seg_a[2, s], px - seg_b[0, s],
+                 py - seg_b[1, s], pz - seg_b[2, s], core):
+            return t * seg_a.shape[1] + s
     return -1
 
 
@@ -216,9 +260,10 @@ def _near(r1x, r1y, r1z, r2x, r2y, r2z, core):
 
 
 @njit(**_OPTS)
-def _grid_lengths(verts, vert_off, rows, cols):
-    """Squared lengths (nv,) of the spanwise (a → a+1) and chordwise (a → a+cols+1) segments
-    of packed grids, indexed by the start vertex (0 where there is no such segment)."""
+def _grid_cutoffs(verts, vert_off, rows, cols, core, rc4):
+    """Cut-offs (core² l²) and smooth cores (rc⁴ l⁴) of the spanwise (a → a+1) and chordwise
+    (a → a+cols+1) segments of packed grids, indexed by the start vertex (nv,) each:
+    ``(cut_span, smooth_span, cut_chord, smooth_chord)``."""
     nv = verts.shape[1]
     ls = np.zeros(nv)
     lc = np.zeros(nv)
@@ -235,25 +280,23 @@ def _grid_lengths(verts, vert_off, rows, cols):
             dy = verts[1, b] - verts[1, a]
             dz = verts[2, b] - verts[2, a]
             lc[a] = dx * dx + dy * dy + dz * dz
-    return ls, lc
-
-
-_BLOCK = 16      # targets per SIMD block of the *_blocked kernels
+    core2 = core * core
+    return core2 * ls, rc4 * ls * ls, core2 * lc, rc4 * lc * lc
 
 
 @njit(inline="always", **_OPTS)
 def _block_vectors(targets, t0, vx, vy, vz, R, tp):
     """Relative vectors (x, y, z, |r|) from every vertex to the targets t0 .. t0 + 15 into R
-    (nv, 4, _BLOCK) (tp: (3, _BLOCK) scratch); a short last block repeats target t0.
+    (nv, 4, BLOCK) (tp: (3, BLOCK) scratch); a short last block repeats target t0.
     Returns the block's size."""
-    nb = min(_BLOCK, targets.shape[0] - t0)
-    for j in range(_BLOCK):
+    nb = min(BLOCK, targets.shape[0] - t0)
+    for j in range(BLOCK):
         jj = t0 + j if j < nb else t0
         tp[0, j] = targets[jj, 0]
         tp[1, j] = targets[jj, 1]
         tp[2, j] = targets[jj, 2]
     for v in range(vx.shape[0]):
-        for j in range(_BLOCK):
+        for j in range(BLOCK):
             ax = tp[0, j] - vx[v]
             ay = tp[1, j] - vy[v]
             az = tp[2, j] - vz[v]
@@ -262,51 +305,6 @@ def _block_vectors(targets, t0, vx, vy, vz, R, tp):
             R[v, 2, j] = az
             R[v, 3, j] = np.sqrt(ax * ax + ay * ay + az * az)
     return nb
-
-
-@njit(inline="always", **_OPTS)
-def _block_pair(R, a, b, j, la, lr, core, rc4):
-    """Biot–Savart of the unit segment a -> b at target j of a block: (k, c) with the velocity
-    k c [1/m], c = r1 x r2; zero within the cut-off (la = core^2 l^2, lr = rc^4 l^4)."""
-    cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-    cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-    cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-    c2 = cx * cx + cy * cy + cz * cz
-    n1 = R[a, 3, j]
-    n2 = R[b, 3, j]
-    nn = n1 * n2
-    den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                + R[a, 2, j] * R[b, 2, j])
-    ok = (c2 > la) & (n1 > core) & (n2 > core)
-    k = _INV_4PI * (n1 + n2) / den if ok else 0.0
-    if rc4 > 0.0:
-        k = k * c2 / np.sqrt(c2 * c2 + lr) if ok else 0.0
-    return k, cx, cy, cz
-
-
-@njit(inline="always", **_OPTS)
-def _block_pairs(R, a0, a1, step, g, l2, core, core2, rc4, ux, uy, uz):
-    """Accumulate the velocity of the segments a -> a + step (circulation g[a]), a in
-    [a0, a1), at one block of targets. The smooth core takes its own loop so the plain one
-    vectorises."""
-    for a in range(a0, a1):
-        ga = g[a]
-        if ga == 0.0:
-            continue
-        la = core2 * l2[a]
-        if rc4 > 0.0:
-            lr = rc4 * l2[a] * l2[a]
-            for j in range(_BLOCK):
-                k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
-                ux[j] += ga * k * cx
-                uy[j] += ga * k * cy
-                uz[j] += ga * k * cz
-        else:
-            for j in range(_BLOCK):
-                k, cx, cy, cz = _block_pair(R, a, a + step, j, la, 0.0, core, 0.0)
-                ux[j] += ga * k * cx
-                uy[j] += ga * k * cy
-                uz[j] += ga * k * cz
 
 
 @njit(**_OPTS)
@@ -322,24 +320,24 @@ def grid_velocity_blocked(targets, verts, vert_off, rows, cols, g_span, g_chord,
     cut-off ``core`` [m] and smooth core ``rc4`` = r_c⁴ [m⁴] of the module docstring.
     """
     nv = verts.shape[1]
-    core2 = core * core
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    R = np.empty((nv, 4, _BLOCK))
-    tp = np.empty((3, _BLOCK))
-    ux = np.empty(_BLOCK)
-    uy = np.empty(_BLOCK)
-    uz = np.empty(_BLOCK)
-    for t0 in range(0, targets.shape[0], _BLOCK):
+    cs, ss, cc, sc = _grid_cutoffs(verts, vert_off, rows, cols, core, rc4)
+    R = np.empty((nv, 4, BLOCK))
+    tp = np.empty((3, BLOCK))
+    ux = np.empty(BLOCK)
+    uy = np.empty(BLOCK)
+    uz = np.empty(BLOCK)
+    for t0 in range(0, targets.shape[0], BLOCK):
         nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
         ux[:] = 0.0
         uy[:] = 0.0
         uz[:] = 0.0
         if nv > 1:
-            _block_pairs(R, 0, nv - 1, 1, g_span, ls, core, core2, rc4, ux, uy, uz)
+            accumulate_segments(R, 0, nv - 1, 1, g_span, cs, ss, rc4, 0.0, _INV_4PI, core,
+                                ux, uy, uz)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
-            _block_pairs(R, vert_off[g], vert_off[g] + rows[g] * st, st, g_chord, lc, core,
-                         core2, rc4, ux, uy, uz)
+            accumulate_segments(R, vert_off[g], vert_off[g] + rows[g] * st, st, g_chord, cc,
+                                sc, rc4, 0.0, _INV_4PI, core, ux, uy, uz)
         for j in range(nb):
             out[t0 + j, 0] += ux[j]
             out[t0 + j, 1] += uy[j]
@@ -347,14 +345,13 @@ def grid_velocity_blocked(targets, verts, vert_off, rows, cols, g_span, g_chord,
 
 
 @njit(inline="always", **_OPTS)
-def _block_normalwash(R, N, a0, a1, step, l2, core, core2, rc4, w, zero):
+def _block_normalwash(R, N, a0, a1, step, cut, smooth, core, w, zero):
     """Normal-wash of the unit segments a -> a + step, a in [a0, a1), at one block of
-    targets (normals N (3, _BLOCK)) into w (nv, _BLOCK); counts cut-off pairs in zero."""
+    targets (normals N (3, BLOCK)) into w (nv, BLOCK); counts cut-off pairs in zero."""
     for a in range(a0, a1):
-        la = core2 * l2[a]
-        lr = rc4 * l2[a] * l2[a]
-        for j in range(_BLOCK):
-            k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
+        for j in range(BLOCK):
+            k, cx, cy, cz = block_segment(R, a, a + step, j, _INV_4PI, cut[a], smooth[a], core,
+                                          0.0)
             w[a, j] = k * (cx * N[0, j] + cy * N[1, j] + cz * N[2, j])
             zero[j] += 1.0 if k == 0.0 else 0.0
 
@@ -377,29 +374,28 @@ def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_
         (crossing or coincident surfaces), −1 if none.
     """
     nv = verts.shape[1]
-    core2 = core * core
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    R = np.empty((nv, 4, _BLOCK))
-    tp = np.empty((3, _BLOCK))
-    N = np.empty((3, _BLOCK))
-    ws = np.zeros((nv, _BLOCK))
-    wc = np.zeros((nv, _BLOCK))
-    zero = np.empty(_BLOCK)
+    cs, ss, cc, sc = _grid_cutoffs(verts, vert_off, rows, cols, core, rc4)
+    R = np.empty((nv, 4, BLOCK))
+    tp = np.empty((3, BLOCK))
+    N = np.empty((3, BLOCK))
+    ws = np.zeros((nv, BLOCK))
+    wc = np.zeros((nv, BLOCK))
+    zero = np.empty(BLOCK)
     hit = -1
-    for t0 in range(0, targets.shape[0], _BLOCK):
+    for t0 in range(0, targets.shape[0], BLOCK):
         nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
-        for j in range(_BLOCK):
+        for j in range(BLOCK):
             jj = t0 + j if j < nb else t0
             N[0, j] = normals[jj, 0]
             N[1, j] = normals[jj, 1]
             N[2, j] = normals[jj, 2]
             zero[j] = 0.0
         if nv > 1:
-            _block_normalwash(R, N, 0, nv - 1, 1, ls, core, core2, rc4, ws, zero)
+            _block_normalwash(R, N, 0, nv - 1, 1, cs, ss, core, ws, zero)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
-            _block_normalwash(R, N, vert_off[g], vert_off[g] + rows[g] * st, st, lc, core,
-                              core2, rc4, wc, zero)
+            _block_normalwash(R, N, vert_off[g], vert_off[g] + rows[g] * st, st, cc, sc, core,
+                              wc, zero)
         for j in range(nb):
             t = t0 + j
             for g in range(rows.shape[0]):
@@ -428,14 +424,13 @@ def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_
 
 
 @njit(inline="always", **_OPTS)
-def _block_segment_velocity(R, a0, a1, step, l2, core, core2, rc4, w):
+def _block_segment_velocity(R, a0, a1, step, cut, smooth, core, w):
     """Velocity per unit circulation of the segments a -> a + step, a in [a0, a1), at one
-    block of targets, into w (nv, 3, _BLOCK)."""
+    block of targets, into w (nv, 3, BLOCK)."""
     for a in range(a0, a1):
-        la = core2 * l2[a]
-        lr = rc4 * l2[a] * l2[a]
-        for j in range(_BLOCK):
-            k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
+        for j in range(BLOCK):
+            k, cx, cy, cz = block_segment(R, a, a + step, j, _INV_4PI, cut[a], smooth[a], core,
+                                          0.0)
             w[a, 0, j] = k * cx
             w[a, 1, j] = k * cy
             w[a, 2, j] = k * cz
@@ -448,20 +443,19 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
     overwritten into ``out_vel_t`` (nr, 3, nt) [1/m] (ring, component, target), vectorised
     over blocks of 16 targets (the ring gather writes 16 contiguous targets at a time)."""
     nv = verts.shape[1]
-    core2 = core * core
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    R = np.empty((nv, 4, _BLOCK))
-    tp = np.empty((3, _BLOCK))
-    S = np.zeros((nv, 3, _BLOCK))
-    H = np.zeros((nv, 3, _BLOCK))
-    for t0 in range(0, targets.shape[0], _BLOCK):
+    cs, ss, cc, sc = _grid_cutoffs(verts, vert_off, rows, cols, core, rc4)
+    R = np.empty((nv, 4, BLOCK))
+    tp = np.empty((3, BLOCK))
+    S = np.zeros((nv, 3, BLOCK))
+    H = np.zeros((nv, 3, BLOCK))
+    for t0 in range(0, targets.shape[0], BLOCK):
         nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
         if nv > 1:
-            _block_segment_velocity(R, 0, nv - 1, 1, ls, core, core2, rc4, S)
+            _block_segment_velocity(R, 0, nv - 1, 1, cs, ss, core, S)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
-            _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, lc, core,
-                                    core2, rc4, H)
+            _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, cc, sc,
+                                    core, H)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
             for i in range(rows[g]):
@@ -471,8 +465,8 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
                     a = a0 + c
                     b = a + st
                     for x in range(3):
-                        if nb == _BLOCK:        # constant trip count: vectorised stores
-                            for j in range(_BLOCK):
+                        if nb == BLOCK:        # constant trip count: vectorised stores
+                            for j in range(BLOCK):
                                 out_vel_t[r0 + c, x, t0 + j] = (S[a, x, j] - S[b, x, j]
                                                                 + H[a + 1, x, j] - H[a, x, j])
                         else:

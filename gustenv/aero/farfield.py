@@ -40,6 +40,8 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from gustenv.aero._kernels import BLOCK, accumulate_segments
+
 __all__ = ["FarWake", "pack_far_wake", "pack_ring_grids", "pack_lattice", "lattice_layout",
            "far_wake_velocity", "MAX_MERGE", "PRECISIONS"]
 
@@ -49,7 +51,6 @@ MAX_MERGE = 16
 #: Precision names -> the dtype of the segment evaluation.
 PRECISIONS = {"double": np.float64, "single": np.float32}
 
-_BLOCK = 16
 _OPTS = dict(cache=True, fastmath=True, error_model="numpy")
 _ZERO = np.zeros(1)              # the appended 0 of the circulation source
 
@@ -272,51 +273,6 @@ def _partition(k, q0, tlo, thi, blo, bhi, bln, theta, fmax, rr):
     return m
 
 
-@njit(inline="always", **_OPTS)
-def _pair(R, a, b, j, g, cut, core, zero):
-    """Biot–Savart of segment a -> b (circulation g / 4π) at lane j of a block, in R's dtype:
-    (k, cx, cy, cz, c2) with velocity k c, c = r1 × r2, c2 = |c|²; zero inside the cut-off
-    (cut = core² l²)."""
-    cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-    cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-    cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-    c2 = cx * cx + cy * cy + cz * cz
-    n1 = R[a, 3, j]
-    n2 = R[b, 3, j]
-    nn = n1 * n2
-    den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                + R[a, 2, j] * R[b, 2, j])
-    ok = (c2 > cut) & (min(n1, n2) > core)
-    k = g * (n1 + n2) / den if ok else zero
-    return k, cx, cy, cz, c2
-
-
-@njit(inline="always", **_OPTS)
-def _segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
-    """Accumulate the segments a -> a + step, a in [a0, a1) (circulation ga[a], cut-off
-    la[a] = core² l², smooth core lr[a] = rc⁴ l⁴), at one block of targets; all arithmetic in
-    R's dtype. The smooth core takes its own loop so the plain one vectorises."""
-    for a in range(a0, a1):
-        g = ga[a]
-        if g == zero:
-            continue
-        g = g * i4p
-        if rc4 > 0.0:
-            sm = lr[a]
-            for j in range(_BLOCK):
-                k, cx, cy, cz, c2 = _pair(R, a, a + step, j, g, la[a], core, zero)
-                k = k * c2 / np.sqrt(c2 * c2 + sm)
-                ux[j] += k * cx
-                uy[j] += k * cy
-                uz[j] += k * cz
-        else:
-            for j in range(_BLOCK):
-                k, cx, cy, cz, c2 = _pair(R, a, a + step, j, g, la[a], core, zero)
-                ux[j] += k * cx
-                uy[j] += k * cy
-                uz[j] += k * cz
-
-
 @njit(**_OPTS)
 def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, tail, toff, verts, core2, rc4, mean,
                  gsp, gch, lsp, lch, rsp, rch):
@@ -418,9 +374,9 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
     zero = consts[2]
     core2 = core * core
     nw = rows.shape[0]
-    sx = np.empty(_BLOCK)
-    sy = np.empty(_BLOCK)
-    sz = np.empty(_BLOCK)
+    sx = np.empty(BLOCK)
+    sy = np.empty(BLOCK)
+    sz = np.empty(BLOCK)
     tlo = np.empty(3)
     thi = np.empty(3)
     kmax = 1
@@ -430,17 +386,17 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
         kmax = max(kmax, rows[w])
         nmax = max(nmax, cols[w])
         nloc = max(nloc, (rows[w] + 1) * (cols[w] + 1))
-    R = np.empty((nloc, 4, _BLOCK), dtype=dt)
+    R = np.empty((nloc, 4, BLOCK), dtype=dt)
     gsp = np.zeros((nw, nloc), dtype=dt)
     gch = np.zeros((nw, nloc), dtype=dt)
     lsp = np.zeros((nw, nloc), dtype=dt)
     lch = np.zeros((nw, nloc), dtype=dt)
     rsp = np.zeros((nw, nloc), dtype=dt)
     rch = np.zeros((nw, nloc), dtype=dt)
-    tp = np.empty((3, _BLOCK))
-    ux = np.empty(_BLOCK, dtype=dt)
-    uy = np.empty(_BLOCK, dtype=dt)
-    uz = np.empty(_BLOCK, dtype=dt)
+    tp = np.empty((3, BLOCK))
+    ux = np.empty(BLOCK, dtype=dt)
+    uy = np.empty(BLOCK, dtype=dt)
+    uz = np.empty(BLOCK, dtype=dt)
     rr = np.empty(kmax + 1, dtype=np.int64)
     last = np.full((nw, kmax + 1), -1, dtype=np.int64)     # partition of the coarse grids
     last_m = np.full(nw, -1, dtype=np.int64)
@@ -455,12 +411,12 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
     _run_boxes(rows, row_off, row_lo, row_hi, row_len, nl, blo, bhi, bln)
     evaluated = 0
     for grp in range(group_off.shape[0] - 1):
-        for t0 in range(group_off[grp], group_off[grp + 1], _BLOCK):
-            nb = min(_BLOCK, group_off[grp + 1] - t0)
+        for t0 in range(group_off[grp], group_off[grp + 1], BLOCK):
+            nb = min(BLOCK, group_off[grp + 1] - t0)
             for c in range(3):
                 tlo[c] = np.inf
                 thi[c] = -np.inf
-            for j in range(_BLOCK):
+            for j in range(BLOCK):
                 t = order[t0 + j] if j < nb else order[t0]
                 for c in range(3):
                     tp[c, j] = targets[t, c]
@@ -491,7 +447,7 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
                         vx = verts[0, v]
                         vy = verts[1, v]
                         vz = verts[2, v]
-                        for jj in range(_BLOCK):        # differences in double, then rounded
+                        for jj in range(BLOCK):        # differences in double, then rounded
                             x = tp[0, jj] - vx
                             y = tp[1, jj] - vy
                             z = tp[2, jj] - vz
@@ -505,11 +461,11 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
                 ux[:] = zero
                 uy[:] = zero
                 uz[:] = zero
-                _segments(R, 0, (m + 1) * st - 1, 1, gsp[w], lsp[w], rsp[w], rc4,
-                          zero, i4p, core_t, ux, uy, uz)
-                _segments(R, 0, m * st, st, gch[w], lch[w], rch[w], rc4, zero, i4p,
-                          core_t, ux, uy, uz)
-                for j in range(_BLOCK):
+                accumulate_segments(R, 0, (m + 1) * st - 1, 1, gsp[w], lsp[w], rsp[w], rc4,
+                                    zero, i4p, core_t, ux, uy, uz)
+                accumulate_segments(R, 0, m * st, st, gch[w], lch[w], rch[w], rc4, zero, i4p,
+                                    core_t, ux, uy, uz)
+                for j in range(BLOCK):
                     sx[j] += ux[j]
                     sy[j] += uy[j]
                     sz[j] += uz[j]
