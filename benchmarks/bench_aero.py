@@ -14,22 +14,21 @@ Columns (median of ``--repeat`` calls, BLAS pinned to one thread), all in ms:
   everything recomputed. Exact.
 - FSI iter: a further ``solve`` of a deformed lattice in the same step (an FSI
   sub-iteration): AIC and the whole wake influence recomputed, the LU refined (exact).
-- FSI iter 1 mm: the same with ``wake_reuse_tol = 1e-3`` m (vertices moved <= 0.13 mm):
+- FSI iter 1 mm: the same with ``StepReuse(far_wake_tol=1e-3)`` (vertices moved <= 0.13 mm):
   the far wake's velocity is kept from the step's first solve; the first wake row is
   recomputed.
-- FSI iter 1 mm+AIC: in addition ``aic_reuse_tol = 2e-3``: the LU and bound velocity
+- FSI iter 1 mm+AIC: in addition ``DirectSolve(aic_reuse_tol=2e-3)``: the LU and bound velocity
   matrix of the step's first solve are reused for lattices within 2 mm of a rigid motion.
 - re-solve: an unchanged lattice solved again (all influence reused). Exact.
-- step direct / FSI iter direct: the coupled simulation's session-3 options
-  (``gustenv.sim.simulation.UVLM_DIRECT``: far wake in float32 with rows merged at opening
-  θ = 0.25, reused within 5 mm in a step; LU within 20 mm / 5e-3 rad, bound velocity matrix
+- step direct / FSI iter direct: ``UVLMNumerics.direct()`` (far wake in float32 with rows
+  merged at opening θ = 0.25, reused within 5 mm in a step; LU within 20 mm / 5e-3 rad, bound velocity matrix
   within 5 mm of a rigid motion): ``step`` and a further ``solve`` of a deformed lattice.
-- step defaults / FSI iter defaults: the same with today's options
-  (``gustenv.sim.simulation.UVLM_DEFAULTS``: the "refined" bound solver — cached LU refined
-  against the bound rings evaluated in one float32 pass, later solves as increments).
+- step defaults / FSI iter defaults: the same with ``UVLMNumerics.coupled()``, the coupled
+  simulation's numerics (the "refined" bound solver — cached LU refined against the bound
+  rings evaluated in one float32 pass, later solves as increments).
 
 A second table times the per-sub-iteration bookkeeping of the HALE lattice: building the
-Lattice from vertex grids (5 Surface objects, validated) with three control deflections
+Lattice from vertex grids (5 SurfaceGrid objects, validated) with three control deflections
 (``deflect_grids``) and its ring geometry, and ``station_loads`` for all surfaces.
 """
 
@@ -44,15 +43,15 @@ single_core()
 
 import numpy as np  # noqa: E402  (after pinning the BLAS threads)
 
-from gustenv.aero import UVLM, Lattice, Surface  # noqa: E402
-from gustenv.sim.simulation import UVLM_DEFAULTS, UVLM_DIRECT  # noqa: E402
+from gustenv.aero import (UVLM, DirectSolve, Lattice, StepReuse, SurfaceGrid,  # noqa: E402
+                          UVLMNumerics)
 
 
 def _surface(name, root, tip, chord, m, n):
     root = np.asarray(root, float)
     tip = np.asarray(tip, float)
     le = root + np.linspace(0, 1, n + 1)[:, None] * (tip - root)
-    return Surface.from_le_te(name, le, le + [chord, 0, 0], m)
+    return SurfaceGrid.from_le_te(name, le, le + [chord, 0, 0], m)
 
 
 def hale_lattice(scale: int = 1, m: int = 4) -> Lattice:
@@ -94,8 +93,8 @@ def _bent(lat, amount):
     return lat.with_vertices(new)
 
 
-def _solver(lat, wake_rows, **kw):
-    solver = UVLM(lat, dt=0.025, background=_wind, wake_rows=wake_rows, **kw)
+def _solver(lat, wake_rows, numerics=UVLMNumerics.exact()):
+    solver = UVLM(lat, dt=0.025, background=_wind, wake_rows=wake_rows, numerics=numerics)
     solver.initialise(mode="steady")
     for _ in range(wake_rows + 2):         # fill the wake with a history
         solver.step()
@@ -117,10 +116,12 @@ def bench(scale, wake_rows, repeat):
     last = next(it)
     exact.solve(last)
     row["same"] = _median_ms(lambda: exact.solve(last), repeat)
-    for key, kw in (("fsi_1mm", dict(wake_reuse_tol=1e-3)),
-                    ("fsi_1mm_aic", dict(wake_reuse_tol=1e-3, aic_reuse_tol=2e-3)),
-                    ("fsi_dir", UVLM_DIRECT), ("fsi_def", UVLM_DEFAULTS)):
-        s = _solver(lat, wake_rows, **kw)
+    mm = StepReuse(far_wake_tol=1e-3)
+    for key, num in (("fsi_1mm", UVLMNumerics(reuse=mm)),
+                     ("fsi_1mm_aic", UVLMNumerics(DirectSolve(aic_reuse_tol=2e-3,
+                                                              lu_refinement=0), reuse=mm)),
+                     ("fsi_dir", UVLMNumerics.direct()), ("fsi_def", UVLMNumerics.coupled())):
+        s = _solver(lat, wake_rows, num)
         it = iter(bent)
         if key in ("fsi_dir", "fsi_def"):
             row["step_" + key] = _median_ms(lambda: s.step(next(it)), repeat)
@@ -132,18 +133,18 @@ def bench(scale, wake_rows, repeat):
 def bookkeeping(repeat):
     """ms to build the HALE Lattice from grids with 3 deflected controls + its geometry, and
     for station_loads of all surfaces."""
-    from gustenv.aero import ControlSurface
+    from gustenv.aero import FlapStrip
     from gustenv.aero.control import deflect_grids
     lat = hale_lattice()
-    controls = [ControlSurface("ail_r", "wing_right", 2, (12, 16)),
-                ControlSurface("ail_l", "wing_left", 2, (12, 16)),
-                ControlSurface("elev", "tail_right", 2)]
+    controls = [FlapStrip("ail_r", "wing_right", 2, (12, 16)),
+                FlapStrip("ail_l", "wing_left", 2, (12, 16)),
+                FlapStrip("elev", "tail_right", 2)]
     defl = {"ail_r": (0.05, 0.1), "ail_l": (-0.05, -0.1), "elev": (0.02, 0.0)}
 
     def build():
         grids = {s.name: (s.vertices.copy(), s.velocities.copy()) for s in lat.surfaces}
         deflect_grids(grids, controls, defl)
-        new = Lattice([Surface(n, p, v) for n, (p, v) in grids.items()])
+        new = Lattice([SurfaceGrid(n, p, v) for n, (p, v) in grids.items()])
         new.geometry
         return new
 

@@ -1,10 +1,11 @@
 """Accuracy and cost of the coupled step's UVLM approximations against exact solves.
 
 Run: ``python benchmarks/bench_uvlm_accuracy.py [--steps 40] [--random-steps 60]
-[--options '{"far_wake_opening": 0.5}']`` (about a minute).
+[--numerics '{"far_field": {"opening": 0.5}}']`` (about a minute).
 
 Flies the flexible HALE through regular-case von Kármán turbulence twice per condition —
-with exact UVLM solves (``UVLM_EXACT``) and with ``UVLM_DEFAULTS`` updated by ``--options``
+with exact UVLM solves (``UVLMNumerics.exact()``) and with ``UVLMNumerics.coupled()``, its
+strategies' fields updated by ``--numerics``
 — open loop and under random elevator/aileron commands (±0.05 rad, a new draw every step),
 and prints a markdown table: the largest difference of the wing-root moments from the exact
 run [N m] against their range, the wall time per step (median) and per UVLM solve (mean),
@@ -31,13 +32,13 @@ single_core()
 import numpy as np  # noqa: E402
 
 
-def fly(model, tr, opts, steps, random_commands, seed=3, fsi_tol=1e-4):
+def fly(model, tr, numerics, steps, random_commands, seed=3, fsi_tol=1e-4):
     """Root moments (steps, 2, 3), wall times per step, UVLM solve times, FSI counts and
     factorisations of one flight."""
     from gustenv.sim import Simulation
     from gustenv.wind import von_karman
     sim = Simulation(model, wind=von_karman("regular", seed=1), trim_result=tr,
-                     uvlm_options=opts, fsi_tol=fsi_tol)
+                     numerics=numerics, fsi_tol=fsi_tol)
     rng = np.random.default_rng(seed)
     base = dict(sim.controls)
     solve = sim.uvlm.solve
@@ -71,24 +72,31 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--random-steps", type=int, default=60)
-    ap.add_argument("--options", default="{}", help="JSON dict updating UVLM_DEFAULTS")
+    ap.add_argument("--numerics", default="{}",
+                    help="JSON {strategy: {field: value}} updating UVLMNumerics.coupled()")
     args = ap.parse_args()
+    from dataclasses import replace
+    from gustenv.aero import UVLMNumerics
     from gustenv.sim import build_model, trim
-    from gustenv.sim.simulation import UVLM_DEFAULTS, UVLM_EXACT
     model = build_model("flexible")
     tr = trim(model)
-    opts = {**UVLM_DEFAULTS, **json.loads(args.options)}
+    exact_num = UVLMNumerics.exact()
+    opts = UVLMNumerics.coupled()
+    for key, fields in json.loads(args.numerics).items():
+        part = getattr(opts, key)
+        opts = replace(opts, **{key: replace(part, **fields) if isinstance(fields, dict)
+                                else fields})
     rows = []
     for label, steps, rnd in (("open loop", args.steps, False),
                               ("random commands", args.random_steps, True)):
         if steps <= 0:
             continue
-        exact = fly(model, tr, UVLM_EXACT, steps, rnd)
-        converged = fly(model, tr, UVLM_EXACT, steps, rnd, fsi_tol=1e-6)
+        exact = fly(model, tr, exact_num, steps, rnd)
+        converged = fly(model, tr, exact_num, steps, rnd, fsi_tol=1e-6)
         approx = fly(model, tr, opts, steps, rnd)
         span = np.ptp(exact[0], axis=0)
         for name, run, ref in (("exact, FSI 1e-6 (tolerance effect)", converged, exact),
-                               ("exact", exact, None), ("options", approx, exact)):
+                               ("exact", exact, None), ("numerics", approx, exact)):
             rows.append([
                 label, name,
                 "—" if ref is None else f"{np.abs(run[0] - ref[0]).max():.3f}",
@@ -97,7 +105,7 @@ def main():
                 f"{np.mean(run[2]) * 1e3:.2f}",
                 f"{run[3].mean():.2f}", f"{run[4]}"])
     print(f"Machine: {machine()} (one thread); flexible HALE, regular von Karman; "
-          f"options {json.dumps(opts)}\n")
+          f"numerics {opts}\n")
     print(table(rows, ["condition", "run", "max |d root moment| [N m]",
                        "range IP / OOP [N m]", "ms / step (median)", "ms / UVLM solve (mean)",
                        "FSI its", "factorisations"]))

@@ -17,12 +17,13 @@ import gust_torsion  # noqa: E402
 
 
 def main():
-    from gustenv.sim.simulation import UVLM_EXACT
+    from gustenv.aero import UVLMNumerics
 
     ref = gust_torsion.sharpy_run("flexible")
     variants = (("beam converged", {"beam_iterations": "converged"}),
                 ("damping 0", {"damping": 0.0}),
-                ("exact UVLM, FSI tol 1e-6", {"uvlm_options": UVLM_EXACT, "fsi_tol": 1e-6}),
+                ("exact UVLM, FSI tol 1e-6", {"numerics": UVLMNumerics.exact(),
+                                              "fsi_tol": 1e-6}),
                 ("Aitken coupling", {"coupling": "aitken"}))
     print("| preset | variant | torsion peak [N m] | at [s] | rel RMS | r |\n|---|---|---|---|---|---|")
     for name, kw in variants:

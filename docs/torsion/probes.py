@@ -26,9 +26,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+
+from gustenv.aero import UVLMNumerics
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import gust_torsion  # noqa: E402
@@ -114,7 +117,8 @@ def run(kind, preset, dt=0.025):
     undo = (_wrap(kind) if kind in ("previous", "no_unsteady")
             else _wrap_filter() if kind == "sharpy_filter" else (lambda: None))
     try:
-        opts = {"uvlm_options": {"gamma_dot_order": 1}} if kind == "gdot1" else {}
+        opts = ({"numerics": replace(UVLMNumerics.coupled(), gamma_dot_order=1)}
+                if kind == "gdot1" else {})
         return gust_torsion.fly(preset, dt, **opts)
     finally:
         undo()

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["kabsch_rotation", "rigid_reference", "rigid_fit", "force_points", "gather_grids",
+__all__ = ["kabsch_rotation", "rigid_reference", "rigid_fit", "force_points",
            "max_displacement", "moved_points", "rotated_sum", "known_rhs", "force_velocity"]
 
 _OPTS = dict(cache=True, fastmath=False, error_model="numpy")
@@ -121,27 +121,6 @@ def force_points(seg_a, seg_b, seg_vel, force_seg, mid, vel):
         for c in range(3):
             mid[i, c] = 0.5 * (seg_a[s, c] + seg_b[s, c])
             vel[i, c] = seg_vel[s, c]
-
-
-@njit(**_OPTS)
-def gather_grids(ring_verts, wake_row1, gamma_ext, v_idx, span_p, span_m, chord_p, chord_m,
-                 verts, g_span, g_chord):
-    """Pack grids from the bound ring vertices and the first wake row (the index maps of
-    :func:`gustenv.aero.nearfield.layout`).
-
-    Vertex index ``i`` of ``v_idx`` (nv,) is ring vertex ``i`` of ``ring_verts`` (3, nvb) [m]
-    for i < nvb, else row-1 wake vertex ``i − nvb`` of ``wake_row1`` (nw1, 3) [m]; the
-    circulation indices ``span_p, span_m, chord_p, chord_m`` (nv,) index ``gamma_ext``
-    = [Γ (nb); Γ_wake,0 (nw); 0]. Out: ``verts`` (3, nv) [m], ``g_span = Γ[span_p] −
-    Γ[span_m]`` and ``g_chord`` alike (nv,) [m²/s].
-    """
-    nvb = ring_verts.shape[1]
-    for v in range(v_idx.shape[0]):
-        i = v_idx[v]
-        for c in range(3):
-            verts[c, v] = ring_verts[c, i] if i < nvb else wake_row1[i - nvb, c]
-        g_span[v] = gamma_ext[span_p[v]] - gamma_ext[span_m[v]]
-        g_chord[v] = gamma_ext[chord_p[v]] - gamma_ext[chord_m[v]]
 
 
 @njit(**_OPTS)

@@ -5,7 +5,9 @@ method ``velocity(points, t) -> (n, 3)`` (points (n, 3) in frame G [m], total ve
 [m/s]), a plain callable with that signature, or ``None`` for still air. All the points a
 solve needs are sampled in *one* call; only when that call fails, or returns something
 non-finite, is the offending point searched for, so the error can name the surface and the
-panel or wake vertex.
+panel or wake vertex. An error of the flow keeps its type (a wind field's
+:class:`~gustenv.errors.FieldBoundsError` stays one): the offending point is added to it as a
+note (PEP 678).
 """
 
 from __future__ import annotations
@@ -75,9 +77,12 @@ class Background:
 
         Raises
         ------
+        Exception
+            The flow's own error, of its own type, with a note naming the first offending
+            point (surface, panel or wake vertex), its position and the time.
         ValueError
-            The flow raised, returned a wrong shape, or a non-finite velocity; the message
-            names the first offending point (surface, panel or wake vertex) and its position.
+            The flow returned a wrong shape or a non-finite velocity (the message names the
+            first offending point).
         """
         sizes = [b.points.shape[0] for b in blocks]
         if self._f is None:
@@ -116,6 +121,8 @@ class Background:
         return k, i - (int(edges[k - 1]) if k else 0)
 
     def _locate_failure(self, blocks, t, exc):
+        """Re-raise the flow's error at the first point of ``blocks`` where it fails alone,
+        its type intact, with a note naming that point."""
         for b in blocks:
             try:
                 self._call(b.points, t)
@@ -125,8 +132,7 @@ class Background:
             for i in range(b.points.shape[0]):
                 try:
                     self._call(b.points[i:i + 1], t)
-                except Exception as one:  # noqa: BLE001
-                    raise ValueError(
-                        f"background flow failed at {b.describe(i)}, point "
-                        f"{b.points[i].tolist()} m, t = {t!r} s: {type(one).__name__}: {one}"
-                    ) from exc
+                except Exception as one:  # noqa: BLE001 - re-raised as it is, with a note
+                    one.add_note(f"background flow failed at {b.describe(i)}, point "
+                                 f"{b.points[i].tolist()} m, t = {t!r} s")
+                    raise one from exc

@@ -20,7 +20,8 @@ from scipy.linalg.lapack import dgetrs as _getrs
 from gustenv.aero import _fastpath, _kernels
 from gustenv.aero.lattice import Lattice, grid_segments
 
-__all__ = ["BoundSystem", "segment_gamma", "velocity_from_segments", "wake_strip_segments"]
+__all__ = ["BoundSystem", "DirectBound", "segment_gamma", "velocity_from_segments",
+           "wake_strip_segments"]
 
 
 def segment_gamma(ring_p: np.ndarray, ring_m: np.ndarray, gamma: np.ndarray) -> np.ndarray:
@@ -169,17 +170,6 @@ class BoundSystem:
     def __init__(self, core: float, reuse_tol: float | None = 0.0, rc: float = 0.0,
                  refine: int = 6, velocity_tol: float | None = None,
                  normal_tol: float | None = None, increment_tol: float | None = None):
-        if reuse_tol is not None and not float(reuse_tol) >= 0.0:
-            raise ValueError(f"aic_reuse_tol must be >= 0 [m] or None; got {reuse_tol!r}")
-        if int(refine) != refine or refine < 0:
-            raise ValueError(f"lu_refinement must be an integer >= 0; got {refine!r}")
-        if velocity_tol is not None:
-            if reuse_tol is None or not 0.0 <= float(velocity_tol) <= float(reuse_tol):
-                raise ValueError(f"velocity_reuse_tol must be in [0, aic_reuse_tol = "
-                                 f"{reuse_tol!r}] [m]; got {velocity_tol!r}")
-        if normal_tol is not None and not 0.0 < float(normal_tol) < np.pi:
-            raise ValueError(f"aic_normal_tol must be in (0, pi) [rad] or None; got "
-                             f"{normal_tol!r}")
         self.normal_tol = None if normal_tol is None else float(normal_tol)
         self.refine = int(refine)
         self.refinements = 0         # solves accepted from refinement
@@ -195,9 +185,6 @@ class BoundSystem:
         self._bvel = None            # (nb, 3 * nf) velocity matrix, in _vel_ref's frame
         self._last_aic = None        # (ring vertices, AIC) of the last unsteady assembly
         self.assemblies = 0
-        if increment_tol is not None and not float(increment_tol) >= 0.0:
-            raise ValueError(f"velocity_reuse_tol must be >= 0 [m] or None; got "
-                             f"{increment_tol!r}")
         self.increment_tol = None if increment_tol is None else float(increment_tol)
         self._inc_ref: RigidReference | None = None     # geometry of the increment matrix
         self._inc = None
@@ -260,30 +247,6 @@ class BoundSystem:
                                             bvel)
         return bvel.reshape(nb, -1)
 
-    def factor(self, lattice: Lattice, strip=None):
-        """LU of the AIC of ``lattice`` (reused after a rigid motion).
-
-        Parameters
-        ----------
-        lattice : Lattice
-        strip : (te_lines, ends) or None
-            A steady wake folded into the AIC (then nothing is cached).
-
-        Returns
-        -------
-        lu : LU factorisation (scipy ``lu_factor``)
-        bvel : None
-            Kept for backward compatibility (the bound velocity matrix is no longer built).
-        rot : (3, 3) float64
-            Rotation from the cached geometry's frame to the current one.
-        """
-        if strip is None and self._lu_ref is not None and self.reuse_tol is not None:
-            g = lattice.geometry
-            rot = self._lu_ref.match(g.ring_verts.T, self.reuse_tol, g.normals, self.normal_tol)
-            if rot is not None:
-                return self._lu, None, rot
-        return self._factor(self._assemble(lattice, strip), lattice, strip), None, np.eye(3)
-
     def _velocities(self, lattice: Lattice, verts: np.ndarray, lu_rot: np.ndarray):
         """(bvel, rot) for a lattice the cached LU serves (rotation ``lu_rot`` from its
         geometry): the velocity matrix reused within ``velocity_tol`` of a rigid motion of its
@@ -343,9 +306,9 @@ class BoundSystem:
             return gamma, (self._bvel, np.eye(3))
         return gamma, None
 
-    # -- for a refined solve (UVLM ``bound_solver="refined"``): the cached LU whatever the
-    #    lattice it was factored for, corrected by the caller against the current lattice's
-    #    normal-wash, and a velocity matrix that only carries increments of Γ
+    # -- for a refined solve (:class:`~gustenv.aero.refined.RefinedBound`): the cached LU
+    #    whatever the lattice it was factored for, corrected by the caller against the
+    #    current lattice's normal-wash, and a velocity matrix that only carries increments of Γ
     def cached_lu(self, lattice: Lattice):
         """The LU of the last factorisation (of any earlier lattice of this size), or a
         factorisation of ``lattice`` when there is none. The AIC is invariant under rigid
@@ -396,3 +359,25 @@ class BoundSystem:
         if info != 0:
             return lu_solve(lu, rhs, check_finite=False)
         return x
+
+
+class DirectBound:
+    """Γ and the bound velocity at the force points of an unsteady solve from the LU of the
+    current lattice (:class:`BoundSystem`, a :class:`~gustenv.aero.numerics.DirectSolve`);
+    the interface of :class:`~gustenv.aero.refined.RefinedBound`."""
+
+    def __init__(self, system: BoundSystem):
+        self.system = system
+
+    def solve(self, lattice: Lattice, rhs: np.ndarray, step: int, bound_pass) -> tuple:
+        """(Γ (nb,), bound velocity at the force points (nf, 3) [m/s], G) for ``lattice`` and
+        the right-hand side ``rhs`` (nb,): from the bound velocity matrix when the system
+        has one for this lattice, else ``bound_pass(gamma, targets, surfaces)``. ``step`` is
+        not used (the interface of the refined solver)."""
+        gamma, reused = self.system.circulation(lattice, rhs)
+        if reused is not None:
+            bvel, rot = reused
+            return gamma, (gamma @ bvel).reshape(3, -1).T @ rot.T
+        g = lattice.geometry
+        nc = g.colloc.shape[0]
+        return gamma, bound_pass(gamma, g.force_points, g.target_surface[nc:])

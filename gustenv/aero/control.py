@@ -1,6 +1,6 @@
 """Control surfaces: hinged strips of panels rotated by a deflection (and its rate).
 
-A :class:`ControlSurface` names a lifting surface, the vertex row of its hinge line (a
+A :class:`FlapStrip` names a lifting surface, the vertex row of its hinge line (a
 chordwise panel boundary) and the span of vertex columns it covers. ``all_moving=True``
 rotates the whole chord about that line (an all-moving tailplane used as elevator, pivoting
 e.g. at its quarter chord). :func:`apply_controls` returns a new
@@ -28,9 +28,9 @@ from typing import Mapping, NamedTuple, Sequence
 import numpy as np
 
 from gustenv.aero import _geometry
-from gustenv.aero.lattice import Lattice, Surface, cross
+from gustenv.aero.lattice import Lattice, SurfaceGrid, cross
 
-__all__ = ["ControlSurface", "apply_controls", "deflect_grids", "deflection_pair",
+__all__ = ["FlapStrip", "apply_controls", "deflect_grids", "deflection_pair",
            "MAX_DEFLECTION"]
 
 #: Largest deflection magnitude accepted [rad] (60°).
@@ -38,7 +38,7 @@ MAX_DEFLECTION = np.pi / 3
 
 
 @dataclass(frozen=True)
-class ControlSurface:
+class FlapStrip:
     """A hinged control surface on one lifting surface.
 
     Parameters
@@ -68,7 +68,7 @@ class ControlSurface:
     all_moving: bool = False
     up: tuple | None = None
 
-    def resolve(self, s: Surface) -> tuple:
+    def resolve(self, s: SurfaceGrid) -> tuple:
         """(hinge_row, j0, j1) checked against surface ``s``."""
         top = s.m if self.all_moving else s.m - 1
         if int(self.hinge_row) != self.hinge_row or not 0 <= self.hinge_row <= top:
@@ -90,7 +90,7 @@ def _rotate(v, axis, angle):
             + axis * np.sum(axis * v, axis=-1, keepdims=True) * (1 - c))
 
 
-def apply_controls(lattice: Lattice, controls: Sequence[ControlSurface],
+def apply_controls(lattice: Lattice, controls: Sequence[FlapStrip],
                    deflections: Mapping[str, float | tuple]) -> Lattice:
     """Lattice with the control surfaces deflected.
 
@@ -98,7 +98,7 @@ def apply_controls(lattice: Lattice, controls: Sequence[ControlSurface],
     ----------
     lattice : Lattice
         Undeflected geometry (frame G).
-    controls : sequence of ControlSurface
+    controls : sequence of FlapStrip
         The control surfaces of the model.
     deflections : mapping control name -> δ or (δ, δ̇)
         Deflection [rad] and optional rate [rad/s]; controls not listed stay at 0.
@@ -116,7 +116,7 @@ def apply_controls(lattice: Lattice, controls: Sequence[ControlSurface],
 
 
 class _Grid(NamedTuple):
-    """Name and size of a raw vertex grid, for :meth:`ControlSurface.resolve`."""
+    """Name and size of a raw vertex grid, for :meth:`FlapStrip.resolve`."""
 
     name: str
     m: int
@@ -132,10 +132,10 @@ def deflection_pair(value) -> tuple:
     return float(delta), float(rate)
 
 
-def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[ControlSurface],
+def deflect_grids(grids: Mapping[str, tuple], controls: Sequence[FlapStrip],
                   deflections: Mapping[str, float | tuple]) -> None:
     """Deflect control surfaces on raw vertex grids, in place (the array core of
-    :func:`apply_controls`, for callers that build their :class:`Surface` objects afterwards).
+    :func:`apply_controls`, for callers that build their :class:`SurfaceGrid` objects afterwards).
 
     Parameters
     ----------

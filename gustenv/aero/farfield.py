@@ -41,15 +41,14 @@ import numpy as np
 from numba import njit
 
 from gustenv.aero._kernels import BLOCK, accumulate_segments
+from gustenv.aero.numerics import PRECISIONS
 
 __all__ = ["FarWake", "pack_far_wake", "pack_ring_grids", "pack_lattice", "lattice_layout",
-           "far_wake_velocity", "MAX_MERGE", "PRECISIONS"]
+           "far_wake_velocity", "MAX_MERGE"]
 
 #: Most ring rows merged into one.
 MAX_MERGE = 16
 
-#: Precision names -> the dtype of the segment evaluation.
-PRECISIONS = {"double": np.float64, "single": np.float32}
 
 _OPTS = dict(cache=True, fastmath=True, error_model="numpy")
 _ZERO = np.zeros(1)              # the appended 0 of the circulation source
@@ -150,7 +149,7 @@ def pack_lattice(geometry, gamma) -> FarWake:
     """The bound rings of a lattice (``geometry``, circulations ``gamma`` (nb,) [m²/s]) as
     ring grids for :func:`far_wake_velocity`: per surface, its ring vertices behind an
     unevaluated zero row, closed on the trailing-edge ring line (``−Γ_TE``; the first wake
-    row, :func:`gustenv.aero.nearfield.pack_near`, carries ``+Γ_wake,0`` there). With the
+    row, ``wake_grids(wakes, "near")``, carries ``+Γ_wake,0`` there). With the
     far-wake kernel the bound velocity at all solve targets costs one blocked (optionally
     merged and float32) pass. One gather with the cached :func:`lattice_layout`."""
     lay = lattice_layout(geometry.shapes)

@@ -125,7 +125,7 @@ class AeroResult:
         Parameters
         ----------
         name : str
-            Surface.
+            SurfaceGrid.
         points : (N+1, 3) array_like, optional
             Reference points of the stations in G [m] (e.g. beam nodes); default the
             mid-chord point of each vertex column.

@@ -1,6 +1,6 @@
 """Lifting surfaces as grids of vertices, and the vortex-ring geometry derived from them.
 
-A :class:`Surface` is an (M+1) × (N+1) grid of vertices in the inertial frame G: row 0 is the
+A :class:`SurfaceGrid` is an (M+1) × (N+1) grid of vertices in the inertial frame G: row 0 is the
 leading edge, row M the trailing edge, columns run spanwise. The panels are the M × N quads
 between them. Vertex positions and velocities are *inputs* — the coupling layer places the
 lattice from the deformed beam every step — so a :class:`Lattice` is cheap to rebuild
@@ -28,7 +28,7 @@ import numpy as np
 
 from gustenv.aero import _fastpath, _geometry
 
-__all__ = ["Surface", "Lattice", "LatticeGeometry", "grid_segments", "cross"]
+__all__ = ["SurfaceGrid", "Lattice", "LatticeGeometry", "grid_segments", "cross"]
 
 #: Smallest panel area relative to the squared lattice extent before a panel is degenerate.
 _AREA_RTOL = 1e-12
@@ -119,7 +119,7 @@ def _as_grid(name: str, what: str, arr, shape=None) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class Surface:
+class SurfaceGrid:
     """One lifting surface: an (M+1) × (N+1) grid of vertices in frame G.
 
     Parameters
@@ -157,7 +157,7 @@ class Surface:
         self._check_panels()
 
     @classmethod
-    def _trusted(cls, name: str, vertices: np.ndarray, velocities: np.ndarray) -> "Surface":
+    def _trusted(cls, name: str, vertices: np.ndarray, velocities: np.ndarray) -> "SurfaceGrid":
         """A surface from read-only float64 grids whose finiteness is already checked; only
         the panel check runs (used by :meth:`Lattice.from_stacked`)."""
         if not isinstance(name, str) or not name:
@@ -194,8 +194,8 @@ class Surface:
 
     @classmethod
     def from_le_te(cls, name: str, leading_edge, trailing_edge, m: int,
-                   velocities=None, spacing: str = "uniform") -> "Surface":
-        """Surface from leading- and trailing-edge points of each spanwise station.
+                   velocities=None, spacing: str = "uniform") -> "SurfaceGrid":
+        """SurfaceGrid from leading- and trailing-edge points of each spanwise station.
 
         Parameters
         ----------
@@ -230,8 +230,8 @@ class Surface:
     @classmethod
     def from_reference_line(cls, name: str, points, chord, axis_fraction, chord_direction,
                             m: int, line_velocity=None, angular_velocity=None
-                            ) -> "Surface":
-        """Surface from a reference line (e.g. the beam's elastic axis), chords and directions.
+                            ) -> "SurfaceGrid":
+        """SurfaceGrid from a reference line (e.g. the beam's elastic axis), chords and directions.
 
         This is the one place where beam nodes become lattice vertices: each station is a
         rigid chordwise section through its node, so vertex velocities follow from the node's
@@ -412,18 +412,18 @@ class Lattice:
 
     Parameters
     ----------
-    surfaces : sequence of Surface
+    surfaces : sequence of SurfaceGrid
         The surfaces, with unique names. Order defines the global panel numbering
         (surface by surface, row-major ``i*N + j`` within a surface).
     """
 
-    def __init__(self, surfaces: Sequence[Surface]):
+    def __init__(self, surfaces: Sequence[SurfaceGrid]):
         surfaces = tuple(surfaces)
         if not surfaces:
             raise ValueError("a lattice needs at least one surface; got none")
         for s in surfaces:
-            if not isinstance(s, Surface):
-                raise ValueError(f"lattice entries must be Surface objects; got {type(s)!r}")
+            if not isinstance(s, SurfaceGrid):
+                raise ValueError(f"lattice entries must be SurfaceGrid objects; got {type(s)!r}")
         names = tuple(s.name for s in surfaces)
         if len(set(names)) < len(names):
             dup = {n for n in names if names.count(n) > 1}
@@ -455,7 +455,7 @@ class Lattice:
         Raises
         ------
         ValueError
-            As :class:`Surface` and :class:`Lattice` (shapes, non-finite values naming the
+            As :class:`SurfaceGrid` and :class:`Lattice` (shapes, non-finite values naming the
             surface and vertex, degenerate panels naming the surface and panel, names).
         """
         layout = [(str(n), (int(r), int(c))) for n, (r, c) in layout]
@@ -483,7 +483,7 @@ class Lattice:
             if r < 2 or c < 2:
                 raise ValueError(f"surface {name!r}: a grid needs (M+1, N+1) >= (2, 2) "
                                  f"vertices; got {(r, c)}")
-            surfaces.append(Surface._trusted(name, P[o:o + r * c].reshape(r, c, 3),
+            surfaces.append(SurfaceGrid._trusted(name, P[o:o + r * c].reshape(r, c, 3),
                                              V[o:o + r * c].reshape(r, c, 3)))
             o += r * c
         lat = cls(surfaces)
@@ -500,7 +500,7 @@ class Lattice:
         """((M, N), ...) of every surface."""
         return self._shapes
 
-    def surface(self, name: str) -> Surface:
+    def surface(self, name: str) -> SurfaceGrid:
         """The surface called ``name``."""
         try:
             return self.surfaces[self.names.index(name)]
@@ -533,14 +533,14 @@ class Lattice:
             if v.shape != s.vertices.shape:
                 raise ValueError(f"surface {s.name!r}: new vertices have shape {v.shape}; "
                                  f"the lattice needs {s.vertices.shape}")
-            new.append(Surface(s.name, v, vel))
+            new.append(SurfaceGrid(s.name, v, vel))
         return Lattice(new)
 
     def transformed(self, rotation, translation=(0.0, 0.0, 0.0)) -> "Lattice":
         """Rigidly rotated (3×3 matrix applied to positions and velocities) and translated."""
         R = np.asarray(rotation, dtype=np.float64)
         t = np.asarray(translation, dtype=np.float64)
-        return Lattice([Surface(s.name, s.vertices @ R.T + t, s.velocities @ R.T)
+        return Lattice([SurfaceGrid(s.name, s.vertices @ R.T + t, s.velocities @ R.T)
                         for s in self.surfaces])
 
     @property

@@ -1,5 +1,5 @@
 """Refined bound solves: a cached LU corrected against the current lattice, and FSI
-sub-iterations as increments (``UVLM(bound_solver="refined")``).
+sub-iterations as increments (:class:`~gustenv.aero.numerics.RefinedSolve`).
 
 The AIC (normal-wash per unit ring circulation) is invariant under rigid motion and changes
 little as a lattice bends: on the HALE in turbulence the LU of step 1, 80 steps later, gives Γ

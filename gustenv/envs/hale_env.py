@@ -40,17 +40,6 @@ def _wrap(angle: float) -> float:
     return float((angle + np.pi) % (2.0 * np.pi) - np.pi)
 
 
-def _outside_field(err: BaseException) -> bool:
-    """Whether ``err`` is, or was caused by, a :class:`FieldBoundsError`."""
-    seen = set()
-    while err is not None and id(err) not in seen:
-        if isinstance(err, FieldBoundsError):
-            return True
-        seen.add(id(err))
-        err = err.__cause__ or err.__context__
-    return False
-
-
 def _positive(name, value):
     v = float(value)
     if not (math.isfinite(v) and v > 0):
@@ -519,9 +508,7 @@ class HALEEnv(gym.Env):
             except ConvergenceError:
                 term = "solver_nonconvergence"
                 break
-            except ValueError as err:       # the UVLM wraps the field's FieldBoundsError
-                if not _outside_field(err):
-                    raise
+            except FieldBoundsError:        # the aircraft or its wake left the wind field
                 trunc = "left_wind_field"
                 break
             except np.linalg.LinAlgError:

@@ -58,7 +58,7 @@ class CoupledModel:
     beam : Beam
         Free (no clamped node); clamp the reference node for trim.
     surfaces : tuple of SurfaceMap
-    controls : tuple of (input name, gustenv.aero.control.ControlSurface)
+    controls : tuple of (input name, gustenv.aero.control.FlapStrip)
         Every flap with the aircraft control input driving it (both elevator halves are
         driven by ``"elevator"``); the UVLM flap is named ``"<input>@<surface>"``.
     control_sign : dict flap name -> +1 or -1
@@ -136,8 +136,8 @@ def build_model(aircraft: Aircraft | str = "flexible") -> CoupledModel:
                 raise ValueError(f"control {c.name!r} on {s.name!r}: span {c.span} m does not "
                                  f"start and end on beam nodes (stations at {arc.round(4)} m)")
             hinge_row = int(round(c.hinge * s.chordwise_panels))
-            controls.append((c.name, aero_control.ControlSurface(f"{c.name}@{s.name}", s.name,
-                                                                 hinge_row, (j0, j1))))
+            controls.append((c.name, aero_control.FlapStrip(f"{c.name}@{s.name}", s.name,
+                                                            hinge_row, (j0, j1))))
     roots = tuple(int(np.flatnonzero(d.element_member == member_index[r])[0])
                   for r in aircraft.root_members)
     ref = int(np.argmin(np.linalg.norm(d.nodes, axis=1)))

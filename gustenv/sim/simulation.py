@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from gustenv._threads import single_threaded_blas
-from gustenv.aero import UVLM
+from gustenv.aero import UVLM, UVLMNumerics
 from gustenv.errors import ConvergenceError
 from gustenv.sim.coupling import make_accelerator
 from gustenv.sim.flight import air_data, attitude, frame_quaternion
@@ -29,37 +29,7 @@ from gustenv.sim.trim import TrimResult, trim
 from gustenv.structure import FrameMotion, Loads, NewmarkIntegrator, initial_state
 from gustenv.wind import UniformWind, WindField
 
-__all__ = ["Simulation", "StepResult", "UVLM_DEFAULTS", "UVLM_DIRECT", "UVLM_EXACT"]
-
-#: UVLM options of the coupled step (override with ``uvlm_options``). The bound problem is
-#: solved "refined" (:class:`~gustenv.aero.UVLM`): each step's first solve refines the
-#: cached LU's Γ against the exact normal-wash, evaluated with the bound velocity at the
-#: force points in one float32 pass (rows merged at θ = 0.25), refining to 1e-3 of max |Γ|
-#: (the LU is refactored only if three passes do not get there); the FSI sub-iterations are
-#: increments on it while the lattice is within 2 mm of a rigid motion of the first solve's
-#: (a float32 velocity matrix, rebuilt beyond 50 mm, carries ΔΓ). Within a step the far
-#: wake's velocity (float32, θ = 0.25: :mod:`gustenv.aero.farfield`) is reused at points
-#: that moved < 5 mm, the first wake row's while no point moved > 1 mm. Measured on the
-#: flexible HALE in regular von Kármán turbulence against the exact UVLM
-#: (``benchmarks/bench_uvlm_accuracy.py``): root moments within 0.060 N m over 40 open-loop
-#: steps (ranges 288 N m in-plane, 113 N m out-of-plane) and 0.093 N m over 60 steps of
-#: random elevator and aileron commands (ranges 350 / 119 N m), against 0.049 / 0.058 N m
-#: between exact solves at the FSI tolerance 1e-4 and converged to 1e-6 (issue 13 rerun).
-UVLM_DEFAULTS = {"bound_solver": "refined", "refine_tol": 1e-3, "anchor_tol": 2e-3,
-                 "velocity_reuse_tol": 5e-2, "wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3,
-                 "far_wake_opening": 0.25, "far_wake_precision": "single"}
-
-#: The previous defaults (session 3): direct solves, the LU reused within 20 mm of a rigid
-#: motion while no normal turned > 5e-3 rad, the bound velocity matrix within 5 mm; root
-#: moments within 0.063 / 0.092 N m of exact (same conditions as above).
-UVLM_DIRECT = {"bound_solver": "direct", "wake_reuse_tol": 5e-3, "near_wake_reuse_tol": 1e-3,
-               "aic_reuse_tol": 2e-2, "aic_normal_tol": 5e-3, "velocity_reuse_tol": 5e-3,
-               "far_wake_opening": 0.25, "far_wake_precision": "single"}
-
-#: ``uvlm_options`` for exact UVLM solves in the coupled step.
-UVLM_EXACT = {"bound_solver": "direct", "wake_reuse_tol": 0.0, "near_wake_reuse_tol": None,
-              "aic_reuse_tol": 0.0, "aic_normal_tol": None, "velocity_reuse_tol": None,
-              "far_wake_opening": 0.0, "far_wake_precision": "double"}
+__all__ = ["Simulation", "StepResult"]
 
 #: FSI iteration after which a step still not converged drops the quasi-Newton model's
 #: secant columns from earlier steps (typical steps converge in 4-7 iterations; under abrupt
@@ -142,11 +112,13 @@ class Simulation:
         tangent reused across iterations and steps), so structure and coupling converge
         together. ``"converged"``: the beam step is redone from the step's start and solved
         to its own Newton tolerance at every FSI iteration (the classic partitioned scheme).
-    uvlm_options : dict, optional
-        Extra keyword arguments of :class:`gustenv.aero.UVLM` (e.g. ``smooth_core``), on top
-        of :data:`UVLM_DEFAULTS` (refined bound solves, far wake and first wake row reused
-        within a step, distant wake rows merged, float32 far field; pass
-        :data:`UVLM_DIRECT` for the previous defaults, :data:`UVLM_EXACT` for exact solves).
+    numerics : UVLMNumerics
+        Numerics of the UVLM solves (default
+        :meth:`~gustenv.aero.numerics.UVLMNumerics.coupled`: refined bound solves, far wake and
+        first wake row reused within a step, distant wake rows merged, float32 far field;
+        :meth:`~gustenv.aero.numerics.UVLMNumerics.exact` for exact solves).
+    smooth_core : float
+        Smooth (Vatistas) vortex-core radius of the UVLM [m] (0: hard cut-off only).
     """
 
     def __init__(self, model: CoupledModel | str = "flexible", wind: WindField | None = None,
@@ -155,7 +127,8 @@ class Simulation:
                  wake_panels: int = 20, fsi_tol: float = 1e-4, relaxation: float = 0.5,
                  max_fsi: int = 40, damping: float = 0.005, rate_limits: bool = True,
                  coupling: str = "iqn-ils", trim_result: TrimResult | None = None,
-                 clamped: bool = False, pitch: float = 0.0, uvlm_options: dict | None = None,
+                 clamped: bool = False, pitch: float = 0.0,
+                 numerics: UVLMNumerics = UVLMNumerics.coupled(), smooth_core: float = 0.0,
                  fsi_criterion: str = "state", beam_iterations: str = "single"):
         if isinstance(model, str):
             model = build_model(model)
@@ -165,7 +138,8 @@ class Simulation:
             model=model, wind=wind, dt=dt, airspeed=airspeed, rho=rho, gravity=gravity,
             position=position, heading=heading, wake_panels=wake_panels, fsi_tol=fsi_tol,
             relaxation=relaxation, max_fsi=max_fsi, damping=damping, rate_limits=rate_limits,
-            coupling=coupling, clamped=clamped, pitch=pitch, uvlm_options=uvlm_options,
+            coupling=coupling, clamped=clamped, pitch=pitch, numerics=numerics,
+            smooth_core=smooth_core,
             fsi_criterion=fsi_criterion, beam_iterations=beam_iterations)
         if not (np.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be > 0 s; got {dt}")
@@ -222,9 +196,9 @@ class Simulation:
         self.t = 0.0
         self._station_nodes = np.concatenate([sm.nodes for sm in model.surfaces])
         lattice = self._lattice(state, self.controls, {})
-        opts = {**UVLM_DEFAULTS, **(uvlm_options or {})}
         self.uvlm = UVLM(lattice, self.dt, rho=self.rho, background=self.wind,
-                         wake_rows=int(wake_panels), **opts)
+                         wake_rows=int(wake_panels), smooth_core=smooth_core,
+                         numerics=numerics)
         aero = self.uvlm.initialise(lattice, 0.0, mode="steady")
         self._aero_loads = self._nodal_loads(aero, state)
         self.integrator = NewmarkIntegrator(beam, self.dt, state, self._loads(self._aero_loads),

@@ -1,7 +1,7 @@
 """Shared lattice builders for the aerodynamics tests (tests/aero is on sys.path)."""
 
 import numpy as np
-from gustenv.aero import Surface
+from gustenv.aero import SurfaceGrid
 
 
 def uniform_flow(u):
@@ -15,7 +15,7 @@ def rectangular_wing(span, chord, m, n, name="wing", x0=0.0, z0=0.0):
     y = np.linspace(-span / 2, span / 2, n + 1)
     le = np.stack([np.full_like(y, x0), y, np.full_like(y, z0)], axis=1)
     te = le + [chord, 0.0, 0.0]
-    return Surface.from_le_te(name, le, te, m)
+    return SurfaceGrid.from_le_te(name, le, te, m)
 
 
 def harmonic_2d(k, m, periods, *, plunge=0.0, pitch=0.0, pitch_axis=0.25, about=0.25,
@@ -29,7 +29,7 @@ def harmonic_2d(k, m, periods, *, plunge=0.0, pitch=0.0, pitch_axis=0.25, about=
     fraction ``about`` per unit motion amplitude (−plunge or −pitch: the oscillating part is
     −A cos ωt), from a harmonic fit of the last period. ``last_row=(w, dx)`` scales the last
     chordwise row's unsteady force by w and moves it by dx [m] in the loads (probes only)."""
-    from gustenv.aero import UVLM, Lattice, Surface
+    from gustenv.aero import UVLM, Lattice, SurfaceGrid
 
     b, u = 0.5, 1.0
     omega, dt = k * u / b, (1.0 / (m * u) if dt is None else dt)
@@ -45,7 +45,7 @@ def harmonic_2d(k, m, periods, *, plunge=0.0, pitch=0.0, pitch_axis=0.25, about=
         vel = np.zeros_like(verts)
         vel[..., 0] = -x0 * np.sin(al) * ad
         vel[..., 2] = -x0 * np.cos(al) * ad - hd
-        return Lattice([Surface("wing", verts, vel)])
+        return Lattice([SurfaceGrid("wing", verts, vel)])
 
     solver = UVLM(lattice(0.0), dt=dt, background=uniform_flow([u, 0, 0]))
     solver.initialise(mode="impulsive")

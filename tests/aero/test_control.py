@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, Lattice, Surface
-from gustenv.aero.control import ControlSurface, apply_controls
+from gustenv.aero import UVLM, Lattice, SurfaceGrid
+from gustenv.aero.control import FlapStrip, apply_controls
 
 from aero_helpers import rectangular_wing, uniform_flow
 
@@ -13,7 +13,7 @@ SPAN = 1e4
 
 def _flap_slope(m, hinge_row, delta=np.radians(1.0)):
     lat = Lattice([rectangular_wing(SPAN, 1.0, m, 1)])
-    flap = [ControlSurface("flap", "wing", hinge_row)]
+    flap = [FlapStrip("flap", "wing", hinge_row)]
     res = UVLM(lat, dt=1.0, background=uniform_flow([1.0, 0, 0])).steady(
         apply_controls(lat, flap, {"flap": delta}))
     return res.force[2] / (0.5 * 1.225 * SPAN) / delta
@@ -39,10 +39,10 @@ def test_all_moving_surface_equals_pitched_surface():
     w = rectangular_wing(3.0, 0.6, 4, 6, name="tail")
     lat = Lattice([w])
     delta = 0.04
-    ctl = [ControlSurface("elevator", "tail", 0)]
+    ctl = [FlapStrip("elevator", "tail", 0)]
     c, s = np.cos(delta), np.sin(delta)
     rot = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])     # x -> (c, 0, -s): TE down
-    pitched = Lattice([Surface("tail", (w.vertices - w.vertices[0:1]) @ rot.T + w.vertices[0:1])])
+    pitched = Lattice([SurfaceGrid("tail", (w.vertices - w.vertices[0:1]) @ rot.T + w.vertices[0:1])])
     solver = UVLM(lat, dt=0.1, background=uniform_flow([1.0, 0, 0]))
     a = solver.steady(apply_controls(lat, ctl, {"elevator": delta}))
     b = solver.steady(pitched)
@@ -59,8 +59,8 @@ def test_all_moving_tail_about_quarter_chord():
     c, s = np.cos(delta), np.sin(delta)
     rot = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
     pivot = w.vertices[1:2]
-    pitched = Lattice([Surface("tail", (w.vertices - pivot) @ rot.T + pivot)])
-    ctl = [ControlSurface("elevator", "tail", 1, all_moving=True)]
+    pitched = Lattice([SurfaceGrid("tail", (w.vertices - pivot) @ rot.T + pivot)])
+    ctl = [FlapStrip("elevator", "tail", 1, all_moving=True)]
     solver = UVLM(lat, dt=0.1, background=uniform_flow([1.0, 0, 0]))
     a = solver.steady(apply_controls(lat, ctl, {"elevator": delta}))
     b = solver.steady(pitched)
@@ -73,9 +73,9 @@ def test_deflection_rate_gives_rigid_rotation_velocities():
     (central difference, 1e-8), on a swept, dihedral surface with a part-span aileron."""
     y = np.linspace(0, 4.0, 9)
     le = np.stack([0.3 * y, y, 0.1 * y], axis=1)
-    w = Surface.from_le_te("wing", le, le + [1.0, 0, 0], 4)
+    w = SurfaceGrid.from_le_te("wing", le, le + [1.0, 0, 0], 4)
     lat = Lattice([w])
-    ctl = [ControlSurface("aileron", "wing", 3, columns=(4, 6))]
+    ctl = [FlapStrip("aileron", "wing", 3, columns=(4, 6))]
     d, rate, eps = 0.1, 0.7, 1e-6
     v = apply_controls(lat, ctl, {"aileron": (d, rate)}).surfaces[0].velocities
     p_plus = apply_controls(lat, ctl, {"aileron": d + eps}).surfaces[0].vertices
@@ -89,8 +89,8 @@ def test_antisymmetric_ailerons_roll_without_lift():
     zero net lift (1e-12 relative to one aileron's) and a rolling moment."""
     w = rectangular_wing(8.0, 1.0, 4, 16)
     lat = Lattice([w])
-    ctl = [ControlSurface("ail_left", "wing", 3, columns=(13, 16)),
-           ControlSurface("ail_right", "wing", 3, columns=(0, 3))]
+    ctl = [FlapStrip("ail_left", "wing", 3, columns=(13, 16)),
+           FlapStrip("ail_right", "wing", 3, columns=(0, 3))]
     solver = UVLM(lat, dt=0.1, background=uniform_flow([1.0, 0, 0]))
     one = solver.steady(apply_controls(lat, ctl, {"ail_left": 0.05}))
     both = solver.steady(apply_controls(lat, ctl, {"ail_left": 0.05, "ail_right": -0.05}))
@@ -103,11 +103,11 @@ def test_up_vector_makes_sign_independent_of_column_order():
     surface built in either column order; without it the reversed surface (normal down)
     raises its trailing edge."""
     w = rectangular_wing(4.0, 1.0, 4, 4)
-    rev = Surface("wing", w.vertices[:, ::-1])
+    rev = SurfaceGrid("wing", w.vertices[:, ::-1])
     for surf in (w, rev):
         lat = Lattice([surf])
-        up = [ControlSurface("flap", "wing", 2, up=(0.0, 0.0, 1.0))]
-        plain = [ControlSurface("flap", "wing", 2)]
+        up = [FlapStrip("flap", "wing", 2, up=(0.0, 0.0, 1.0))]
+        plain = [FlapStrip("flap", "wing", 2)]
         te_up = apply_controls(lat, up, {"flap": 0.1}).surfaces[0].vertices[-1, :, 2]
         te_plain = apply_controls(lat, plain, {"flap": 0.1}).surfaces[0].vertices[-1, :, 2]
         assert (te_up < 0).all()
@@ -117,17 +117,17 @@ def test_up_vector_makes_sign_independent_of_column_order():
             apply_controls(lat, up, {"flap": 0.1}))
         assert res.force[2] > 0
     with pytest.raises(ValueError, match="up must be"):
-        apply_controls(Lattice([w]), [ControlSurface("f", "wing", 2, up=(1.0, 0, 0))],
+        apply_controls(Lattice([w]), [FlapStrip("f", "wing", 2, up=(1.0, 0, 0))],
                        {"f": 0.1})
 
 
 @pytest.mark.parametrize("ctl, defl, match", [
-    (ControlSurface("f", "wing", 4), {"f": 0.1}, "hinge_row"),
-    (ControlSurface("f", "wing", 2, columns=(3, 3)), {"f": 0.1}, "columns"),
-    (ControlSurface("f", "wing", 2), {"f": 1.2}, "60"),
-    (ControlSurface("f", "wing", 2), {"f": (0.1, np.nan)}, "finite"),
-    (ControlSurface("f", "nope", 2), {"f": 0.1}, "no surface"),
-    (ControlSurface("f", "wing", 2), {"g": 0.1}, "unknown control"),
+    (FlapStrip("f", "wing", 4), {"f": 0.1}, "hinge_row"),
+    (FlapStrip("f", "wing", 2, columns=(3, 3)), {"f": 0.1}, "columns"),
+    (FlapStrip("f", "wing", 2), {"f": 1.2}, "60"),
+    (FlapStrip("f", "wing", 2), {"f": (0.1, np.nan)}, "finite"),
+    (FlapStrip("f", "nope", 2), {"f": 0.1}, "no surface"),
+    (FlapStrip("f", "wing", 2), {"g": 0.1}, "unknown control"),
 ])
 def test_control_input_errors(ctl, defl, match):
     """Bad control definitions or inputs raise ValueError naming the value and valid range."""

@@ -116,10 +116,11 @@ def test_bad_options_are_named():
     with pytest.raises(ValueError, match="precision must be one of"):
         far_wake_velocity(t, np.zeros(2, int), pack, core=1e-6, precision="half")
     lat = Lattice([rectangular_wing(4.0, 1.0, 2, 4)])
-    with pytest.raises(ValueError, match="far_wake_opening"):
-        UVLM(lat, dt=0.1, far_wake_opening=np.nan)
-    with pytest.raises(ValueError, match="far_wake_precision"):
-        UVLM(lat, dt=0.1, far_wake_precision="float16")
+    from gustenv.aero import FarField
+    with pytest.raises(ValueError, match="opening"):
+        FarField(opening=np.nan)
+    with pytest.raises(ValueError, match="precision"):
+        FarField(precision="float16")
 
 
 def _wing_and_tail(**kw):
@@ -138,7 +139,8 @@ def test_uvlm_far_wake_options_against_the_exact_solve():
     their largest value (the far wake acts through the right-hand side and the force
     points only)."""
     exact = _wing_and_tail()
-    fast = _wing_and_tail(far_wake_opening=0.25, far_wake_precision="single")
+    from gustenv.aero import FarField, UVLMNumerics
+    fast = _wing_and_tail(numerics=UVLMNumerics(far_field=FarField(0.25, "single")))
     for name in ("wing", "tail"):
         fe, _ = exact.station_loads(name)
         ff, _ = fast.station_loads(name)
@@ -147,14 +149,13 @@ def test_uvlm_far_wake_options_against_the_exact_solve():
 
 def test_lattice_packing_with_the_wake_equals_the_grid_kernels():
     """:func:`pack_lattice` (the bound rings, closed on the trailing-edge ring line) plus the
-    first wake row (:func:`gustenv.aero.nearfield.pack_near`) and :func:`pack_far_wake`, at
-    θ = 0 in double precision, equal the established split — the extended grid
-    (:func:`gustenv.aero.nearfield.pack_extended`: bound rings and first wake row) plus the
-    "far" packing — to round-off at the collocation and force points of a wing and tail
-    after 6 steps (a wake with a shed history), and with no wake rows yet (an impulsive
-    start: the bound rings alone)."""
+    first wake row and :func:`pack_far_wake`, at θ = 0 in double precision, equal the bound
+    segments summed one by one plus the whole wake as grids (:func:`wake_grids`) to
+    round-off at the collocation and force points of a wing and tail after 6 steps (a wake
+    with a shed history), and with no wake rows yet (an impulsive start: the bound rings
+    alone)."""
+    from gustenv.aero.circulation import segment_gamma, velocity_from_segments
     from gustenv.aero.farfield import pack_lattice
-    from gustenv.aero.nearfield import pack_extended, pack_near
     lat = Lattice([rectangular_wing(8.0, 1.0, 4, 8),
                    rectangular_wing(3.0, 0.5, 2, 4, name="tail", x0=4.0, z0=0.5)])
     s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.1]), wake_rows=24)
@@ -165,9 +166,10 @@ def test_lattice_packing_with_the_wake_equals_the_grid_kernels():
         if step:
             res = s.step()
         gam = res.gamma
-        ref = velocity_from_grids(targets, pack_extended(g, s.wakes, gam), 1e-6)
-        ref = velocity_from_grids(targets, wake_grids(s.wakes, "far"), 1e-6, out=ref)
-        v = velocity_from_grids(targets, pack_near(g, s.wakes), 1e-6)
+        ref = velocity_from_segments(targets, g.seg_a, g.seg_b,
+                                     segment_gamma(g.ring_p, g.ring_m, gam), 1e-6)
+        ref = velocity_from_grids(targets, wake_grids(s.wakes), 1e-6, out=ref)
+        v = velocity_from_grids(targets, wake_grids(s.wakes, "near"), 1e-6)
         v = far_wake_velocity(targets, g.target_surface, pack_far_wake(s.wakes), core=1e-6,
                               out=v)
         v = far_wake_velocity(targets, g.target_surface, pack_lattice(g, gam), core=1e-6,

@@ -7,13 +7,13 @@ measured errors."""
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, ControlSurface, Lattice, Surface, _geometry, _kernels
+from gustenv.aero import UVLM, FlapStrip, Lattice, SurfaceGrid, _geometry, _kernels
+from gustenv.aero.numerics import DirectSolve, StepReuse, UVLMNumerics
 from gustenv.aero._reference import ring_aic_reference, ring_velocity_reference
 from gustenv.aero.circulation import segment_gamma, velocity_from_segments
 from gustenv.aero.control import deflect_reference
 from gustenv.aero.forces import compute_loads, compute_loads_reference
 from gustenv.aero.lattice import _ring_grid, cross, grid_segments
-from gustenv.aero.nearfield import pack_extended, pack_near
 from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
 
 from aero_helpers import rectangular_wing, uniform_flow
@@ -113,8 +113,8 @@ def _geometry_reference(lat):
 
 
 def _two_surfaces(rng):
-    a = Surface("a", _random_grid(rng, 3, 4), rng.standard_normal((4, 5, 3)))
-    b = Surface("b", _random_grid(rng, 2, 3, z=3.0), rng.standard_normal((3, 4, 3)))
+    a = SurfaceGrid("a", _random_grid(rng, 3, 4), rng.standard_normal((4, 5, 3)))
+    b = SurfaceGrid("b", _random_grid(rng, 2, 3, z=3.0), rng.standard_normal((3, 4, 3)))
     return Lattice([a, b])
 
 
@@ -172,7 +172,8 @@ def test_load_kernels_match_numpy_reference():
 def _setup(rows=12, **kw):
     lat = Lattice([rectangular_wing(4.0, 1.0, 3, 6),
                    rectangular_wing(1.5, 0.5, 2, 3, name="tail", x0=3.0, z0=0.3)])
-    s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.08]), wake_rows=rows, **kw)
+    s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.08]), wake_rows=rows, 
+             numerics=UVLMNumerics(**kw))
     s.initialise(mode="impulsive")
     for _ in range(8):
         s.step()
@@ -189,10 +190,11 @@ def _bent(lat, amount):
     return lat.with_vertices(new)
 
 
-def test_force_point_velocity_direct_sum_equals_segment_sum():
-    """The extended grid (bound rings + first wake row, shared vertices) gives the same
-    force-point velocity as the bound segments plus the near-wake grid summed separately
-    (1e-11), and the near packing equals wake_grids(part="near")."""
+def test_force_point_velocity_bound_pass_equals_segment_sum():
+    """The bound rings packed as grids (:func:`gustenv.aero.farfield.pack_lattice`, closed
+    on the trailing-edge ring line) plus the first wake row give the same force-point
+    velocity as the bound segments plus the near-wake grid summed separately (1e-11)."""
+    from gustenv.aero.farfield import far_wake_velocity, pack_lattice
     lat, s = _setup()
     g = lat.geometry
     for k, w in enumerate(s.wakes):
@@ -203,11 +205,9 @@ def test_force_point_velocity_direct_sum_equals_segment_sum():
     ref = velocity_from_grids(mids, wake_grids(s.wakes, "near"), 1e-6)
     velocity_from_segments(mids, g.seg_a, g.seg_b, segment_gamma(g.ring_p, g.ring_m, gam),
                            1e-6, out=ref)
-    got = velocity_from_grids(mids, pack_extended(g, s.wakes, gam), 1e-6)
+    got = velocity_from_grids(mids, wake_grids(s.wakes, "near"), 1e-6)
+    far_wake_velocity(mids, g.seg_surface[f], pack_lattice(g, gam), core=1e-6, out=got)
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
-    np.testing.assert_allclose(velocity_from_grids(g.colloc, pack_near(g, s.wakes), 1e-6),
-                               velocity_from_grids(g.colloc, wake_grids(s.wakes, "near"), 1e-6),
-                               rtol=1e-13, atol=1e-14)
 
 
 def test_lu_refinement_equals_direct_factorisation():
@@ -215,7 +215,7 @@ def test_lu_refinement_equals_direct_factorisation():
     the forces of a solver that factors every geometry (lu_refinement = 0) to 1e-12; at least
     one solve was accepted from refinement."""
     lat, s1 = _setup()
-    _, s2 = _setup(lu_refinement=0)
+    _, s2 = _setup(bound=DirectSolve(lu_refinement=0))
     for s in (s1, s2):
         s.advance()
     for amount in (0.0, 1e-3, 2e-3, 2e-3 + 1e-6):
@@ -231,8 +231,8 @@ def test_far_wake_constant_reuse_bounded_error():
     far-wake velocity kept at the bent targets puts the total force within 1e-3 of the
     exact solve (measured 2.7e-4; 5.3e-4 for 1 cm: linear in the bend, ``|δx| |∇v|``), and
     it is an approximation (error > 0)."""
-    lat, exact = _setup(wake_reuse_tol=None)
-    _, const = _setup(wake_reuse_tol=1e-2)
+    lat, exact = _setup(reuse=StepReuse(far_wake_tol=None))
+    _, const = _setup(reuse=StepReuse(far_wake_tol=1e-2))
     bent = _bent(lat, 5e-3 / 4.0)                  # 5 mm at the wing tips (y = ±2 m)
     out = {}
     for k, s in (("exact", exact), ("const", const)):
@@ -248,7 +248,7 @@ def test_positive_aic_reuse_tolerance_bounded_error():
     step reuses the LU and bound velocity matrix (no assembly), with forces within 1e-4 of
     the exact solve (measured 1.8e-5); a 1 cm bend is re-assembled and exact (1e-12)."""
     lat, exact = _setup()
-    _, approx = _setup(aic_reuse_tol=5e-3)
+    _, approx = _setup(bound=DirectSolve(aic_reuse_tol=5e-3, lu_refinement=0))
     for s in (exact, approx):
         s.advance()
         s.solve(lat)
@@ -269,7 +269,7 @@ def test_controls_deflect_the_same_with_non_contiguous_grids():
     rng = np.random.default_rng(17)
     P = _random_grid(rng, 3, 4)
     V = rng.standard_normal(P.shape)
-    ctl = [ControlSurface("flap", "w", 1, (1, 3))]
+    ctl = [FlapStrip("flap", "w", 1, (1, 3))]
     a = {"w": (P.copy(), V.copy())}
     b = {"w": (np.asfortranarray(P), np.asfortranarray(V))}
     deflect_grids(a, ctl, {"flap": (0.2, 0.5)})
@@ -279,7 +279,7 @@ def test_controls_deflect_the_same_with_non_contiguous_grids():
 
 
 def test_lattice_from_stacked_equals_surface_by_surface():
-    """Lattice.from_stacked gives the same surfaces and geometry as building each Surface
+    """Lattice.from_stacked gives the same surfaces and geometry as building each SurfaceGrid
     (bit for bit) and names the surface and vertex of a non-finite value, and the surface
     and panel of a degenerate one."""
     lat = _two_surfaces(np.random.default_rng(18))

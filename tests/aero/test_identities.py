@@ -3,7 +3,7 @@ rotation), plus load bookkeeping (station lumping conserves totals)."""
 
 import numpy as np
 
-from gustenv.aero import UVLM, Lattice, Surface
+from gustenv.aero import UVLM, Lattice, SurfaceGrid
 
 from aero_helpers import rectangular_wing, uniform_flow
 
@@ -12,7 +12,7 @@ def _pitched_wing(alpha=0.05, m=4, n=8, span=4.0):
     w = rectangular_wing(span, 1.0, m, n)
     c, s = np.cos(alpha), np.sin(alpha)
     rot = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])     # nose up about y
-    return Lattice([Surface("wing", w.vertices @ rot.T)])
+    return Lattice([SurfaceGrid("wing", w.vertices @ rot.T)])
 
 
 def test_impulsive_start_converges_to_steady_vlm():
@@ -40,7 +40,7 @@ def test_galilean_invariance():
     moving = UVLM(lat, dt=dt, background=None, wake_rows=15)
 
     def moved(t):
-        return Lattice([Surface("wing", s.vertices - u * t, np.broadcast_to(-u, s.vertices.shape))
+        return Lattice([SurfaceGrid("wing", s.vertices - u * t, np.broadcast_to(-u, s.vertices.shape))
                         for s in lat.surfaces])
 
     ra = fixed.initialise(mode="impulsive")

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, ControlSurface, Lattice, Surface, apply_controls
+from gustenv.aero import UVLM, FlapStrip, Lattice, SurfaceGrid, apply_controls
 
 from aero_helpers import uniform_flow
 
@@ -11,7 +11,7 @@ from aero_helpers import uniform_flow
 def _surface(name, root, tip, chord, m, n):
     root, tip = np.asarray(root, float), np.asarray(tip, float)
     le = root + np.linspace(0, 1, n + 1)[:, None] * (tip - root)
-    return Surface.from_le_te(name, le, le + [chord, 0, 0], m)
+    return SurfaceGrid.from_le_te(name, le, le + [chord, 0, 0], m)
 
 
 def _t_tail(m=2):
@@ -62,7 +62,7 @@ def test_rudder_gives_side_force_and_yaw():
     does, pushes the force toward the normal: a side force along −y whose yawing moment
     about the wing root, M_z / F_y, is the fin's lever arm, between its LE and TE (3–3.5 m)."""
     lat = _t_tail()
-    rudder = [ControlSurface("rudder", "fin", 1)]
+    rudder = [FlapStrip("rudder", "fin", 1)]
     s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.0]))
     res = s.steady(apply_controls(lat, rudder, {"rudder": 0.1}))
     fin_normal = lat.geometry.normals[lat.offsets[4]]
@@ -72,18 +72,18 @@ def test_rudder_gives_side_force_and_yaw():
 
 
 def test_reference_line_builder_matches_edges():
-    """Surface.from_reference_line (elastic axis at 35 % chord, chord along +x) places the same
+    """SurfaceGrid.from_reference_line (elastic axis at 35 % chord, chord along +x) places the same
     vertices as from_le_te (1e-15)."""
     y = np.linspace(0, 3, 5)
     c = np.linspace(1.0, 0.6, 5)
     ea = np.stack([0.35 * c, y, np.zeros(5)], axis=1)
     d = np.tile([1.0, 0.0, 0.0], (5, 1))
-    a = Surface.from_reference_line("w", ea, c, 0.35, d, 3)
+    a = SurfaceGrid.from_reference_line("w", ea, c, 0.35, d, 3)
     le = np.stack([np.zeros(5), y, np.zeros(5)], axis=1)
-    b = Surface.from_le_te("w", le, le + np.stack([c, 0 * c, 0 * c], axis=1), 3)
+    b = SurfaceGrid.from_le_te("w", le, le + np.stack([c, 0 * c, 0 * c], axis=1), 3)
     np.testing.assert_allclose(a.vertices, b.vertices, atol=1e-15)
     with pytest.raises(ValueError, match="chord at station 2"):
-        Surface.from_reference_line("w", ea, [1, 1, 0, 1, 1], 0.35, d, 3)
+        SurfaceGrid.from_reference_line("w", ea, [1, 1, 0, 1, 1], 0.35, d, 3)
 
 
 def test_reference_line_velocities_are_rigid_section_motion():
@@ -95,14 +95,14 @@ def test_reference_line_velocities_are_rigid_section_motion():
     d = np.tile([1.0, 0.0, 0.0], (4, 1))
     v = np.tile([0.0, 0.0, 0.2], (4, 1))
     w = np.tile([0.0, 0.5, 0.0], (4, 1))
-    s = Surface.from_reference_line("w", ea, 1.0, 0.35, d, 2, line_velocity=v,
+    s = SurfaceGrid.from_reference_line("w", ea, 1.0, 0.35, d, 2, line_velocity=v,
                                     angular_velocity=w)
     eps = 1e-6
 
     def at(t):      # section rotated by ω t about +y, node moved by v t
         a = 0.5 * t
         dd = np.tile([np.cos(a), 0.0, -np.sin(a)], (4, 1))
-        return Surface.from_reference_line("w", ea + v * t, 1.0, 0.35, dd, 2).vertices
+        return SurfaceGrid.from_reference_line("w", ea + v * t, 1.0, 0.35, dd, 2).vertices
 
     np.testing.assert_allclose(s.velocities, (at(eps) - at(-eps)) / (2 * eps), atol=1e-9)
     assert s.velocities[0, 0, 2] > 0.2 > s.velocities[-1, 0, 2]
@@ -131,11 +131,11 @@ def _hale():
         _surface("tail_left", [4.5, 0, 1.5], [4.5, 2.5, 1.5], 0.5, 4, 8),
         _surface("fin", [4.5, 0, 0], [4.5, 0, 1.5], 0.5, 4, 8),
     ])
-    controls = [ControlSurface("aileron_right", "wing_right", 3, columns=(8, 12)),
-                ControlSurface("aileron_left", "wing_left", 3, columns=(8, 12)),
-                ControlSurface("elevator_right", "tail_right", 1, all_moving=True),
-                ControlSurface("elevator_left", "tail_left", 1, all_moving=True),
-                ControlSurface("rudder", "fin", 3)]
+    controls = [FlapStrip("aileron_right", "wing_right", 3, columns=(8, 12)),
+                FlapStrip("aileron_left", "wing_left", 3, columns=(8, 12)),
+                FlapStrip("elevator_right", "tail_right", 1, all_moving=True),
+                FlapStrip("elevator_left", "tail_left", 1, all_moving=True),
+                FlapStrip("rudder", "fin", 3)]
     return lat, controls
 
 

@@ -1,4 +1,5 @@
-"""The "refined" bound solver (``UVLM(bound_solver="refined")``) against direct solves.
+"""The "refined" bound solver (:class:`~gustenv.aero.numerics.RefinedSolve`) against direct
+solves.
 
 The first solve of a step takes Γ from a cached LU of an older lattice and refines it against
 the exact normal-wash of the current one; later solves of the step are increments on it. With
@@ -11,11 +12,12 @@ since the first solve.
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, ControlSurface, Lattice, apply_controls
+from gustenv.aero import UVLM, FlapStrip, Lattice, apply_controls
+from gustenv.aero.numerics import RefinedSolve, StepReuse, UVLMNumerics
 
 from aero_helpers import rectangular_wing, uniform_flow
 
-FLAP = ControlSurface("flap", "wing", hinge_row=2, columns=(3, 5))
+FLAP = FlapStrip("flap", "wing", hinge_row=2, columns=(3, 5))
 
 
 def _lattice():
@@ -32,7 +34,8 @@ def _bent(lat, z, flap=0.0):
 
 def _solver(**kw):
     lat = _lattice()
-    s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.08]), wake_rows=10, **kw)
+    s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.08]), wake_rows=10, 
+             numerics=UVLMNumerics(**kw))
     s.initialise(mode="impulsive")
     return lat, s
 
@@ -50,7 +53,7 @@ def test_first_solves_equal_direct_solves_to_round_off():
     with a fresh LU to 1e-10 of their largest value, while the AIC is factored only at the
     first step."""
     lat, exact = _solver()
-    _, fast = _solver(bound_solver="refined", refine_tol=1e-8, near_wake_reuse_tol=1e-3)
+    _, fast = _solver(bound=RefinedSolve(refine_tol=1e-8), reuse=StepReuse(near_wake_tol=1e-3))
     for n in range(1, 11):
         new = _bent(lat, 2e-3 * n, 0.01 * n)
         _close(fast.step(new), exact.step(new), 1e-10)
@@ -64,8 +67,8 @@ def test_subiterations_are_first_order_increments():
     solve, and exact again (1e-10) once it is beyond ``anchor_tol`` (1 mm) of a rigid motion
     of the first (a new first solve)."""
     lat, exact = _solver()
-    _, fast = _solver(bound_solver="refined", refine_tol=1e-12, near_wake_reuse_tol=1e-3,
-                      velocity_reuse_tol=0.0)
+    _, fast = _solver(bound=RefinedSolve(refine_tol=1e-12, increment_tol=0.0),
+                      reuse=StepReuse(near_wake_tol=1e-3))
     for n in range(1, 4):
         exact.step(_bent(lat, 2e-3 * n))
         fast.step(_bent(lat, 2e-3 * n))
@@ -86,7 +89,7 @@ def test_refactors_when_refinement_does_not_converge():
     refined within three passes at ``refine_tol`` 1e-12: the AIC is factored afresh, and the
     loads equal the direct solve."""
     lat, exact = _solver()
-    _, fast = _solver(bound_solver="refined", refine_tol=1e-12)
+    _, fast = _solver(bound=RefinedSolve(refine_tol=1e-12))
     exact.step(_bent(lat, 1e-3))
     fast.step(_bent(lat, 1e-3))
     n = fast.system.factorisations
@@ -97,17 +100,19 @@ def test_refactors_when_refinement_does_not_converge():
 
 def test_bad_options():
     lat = _lattice()
-    with pytest.raises(ValueError, match="bound_solver must be one of"):
-        UVLM(lat, dt=0.1, bound_solver="iterative")
+    with pytest.raises(ValueError, match="bound must be one of"):
+        UVLMNumerics(bound="iterative")
     for bad in (0.0, -1e-3, np.nan):
         with pytest.raises(ValueError, match="refine_tol"):
-            UVLM(lat, dt=0.1, bound_solver="refined", refine_tol=bad)
-    with pytest.raises(ValueError, match="velocity_reuse_tol"):
-        UVLM(lat, dt=0.1, bound_solver="refined", velocity_reuse_tol=-1.0)
+            RefinedSolve(refine_tol=bad)
+    with pytest.raises(ValueError, match="increment_tol"):
+        RefinedSolve(increment_tol=-1.0)
+    with pytest.raises(ValueError, match="anchor_tol"):
+        RefinedSolve(anchor_tol=np.inf)
 
 
 def test_background_reuse_samples_only_the_moved_points():
-    """``background_reuse_tol``: within a step the first solve samples the background at
+    """``StepReuse.background_tol``: within a step the first solve samples the background at
     every target; a sub-iteration whose targets all moved less than the tolerance samples
     nothing, one where some moved further samples exactly those. In a uniform flow the reuse
     is exact: loads equal those of sampling every solve to round-off."""
@@ -121,8 +126,9 @@ def test_background_reuse_samples_only_the_moved_points():
     lat = _lattice()
     runs = {}
     for tol in (None, 1e-3):
-        s = UVLM(lat, dt=0.25, background=counted, wake_rows=10, bound_solver="refined",
-                 background_reuse_tol=tol)
+        s = UVLM(lat, dt=0.25, background=counted, wake_rows=10,
+                 numerics=UVLMNumerics(bound=RefinedSolve(),
+                                       reuse=StepReuse(background_tol=tol)))
         s.initialise(mode="impulsive")
         s.step(_bent(lat, 2e-3))
         s.advance()
@@ -137,5 +143,5 @@ def test_background_reuse_samples_only_the_moved_points():
     assert runs[1e-3][1] == [nt, moved]
     for a, b in zip(*(runs[k][0] for k in (1e-3, None))):
         _close(a, b, 1e-12)
-    with pytest.raises(ValueError, match="background_reuse_tol"):
-        UVLM(lat, dt=0.1, background_reuse_tol=-1e-3)
+    with pytest.raises(ValueError, match="background_tol"):
+        StepReuse(background_tol=-1e-3)

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, Lattice, Surface
+from gustenv.aero import UVLM, Lattice, SurfaceGrid
 
 from aero_helpers import rectangular_wing, uniform_flow
 
@@ -35,7 +35,7 @@ def test_bertin_cummings_example_7_2():
     measured 3.4441)."""
     y = np.linspace(-2.5, 2.5, 9)
     le = np.stack([np.abs(y), y, np.zeros_like(y)], axis=1)
-    wing = Surface.from_le_te("wing", le, le + [1.0, 0.0, 0.0], 1)
+    wing = SurfaceGrid.from_le_te("wing", le, le + [1.0, 0.0, 0.0], 1)
     _, cl, _ = _coefficients(Lattice([wing]), 5.0)
     assert cl / np.sin(ALPHA) == pytest.approx(3.443, rel=0.005)
 
@@ -50,7 +50,7 @@ def _elliptic(aspect_ratio, m, n):
     c = c0 * np.sqrt(1 - (2 * y / b) ** 2)
     le = np.stack([-0.25 * c, y, np.zeros_like(y)], axis=1)
     te = le + np.stack([c, 0 * c, 0 * c], axis=1)
-    return Lattice([Surface.from_le_te("wing", le, te, m)]), np.pi * b * c0 / 4
+    return Lattice([SurfaceGrid.from_le_te("wing", le, te, m)]), np.pi * b * c0 / 4
 
 
 @pytest.mark.parametrize("aspect_ratio, cl_alpha", [(4, 3.735), (8, 4.794), (16, 5.493)])

@@ -1,16 +1,15 @@
 """The per-solve fast paths of an FSI sub-iteration against the NumPy code they replace.
 
-Each test compares a kernel or a stored geometry quantity with the plain NumPy construction
-that ``UVLM._solve``, ``BoundSystem._rigid_match`` and ``nearfield`` used before, or a
-sub-iteration's loads with a direct solve; all to round-off.
+Each test compares a kernel or a stored geometry quantity with a plain NumPy construction,
+or a sub-iteration's loads with a direct solve; all to round-off.
 """
 
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, ControlSurface, Lattice, apply_controls
+from gustenv.aero import UVLM, FlapStrip, Lattice, apply_controls
 from gustenv.aero._fastpath import kabsch_rotation
-from gustenv.aero.nearfield import layout, pack_extended, pack_near
+from gustenv.aero.numerics import DirectSolve, StepReuse, UVLMNumerics
 
 from aero_helpers import rectangular_wing, uniform_flow
 
@@ -67,46 +66,14 @@ def test_geometry_targets_equal_numpy_construction():
     assert g.shapes == lat.shapes == ((3, 6), (2, 3))
 
 
-def _pack_numpy(geometry, wakes, gamma, key):
-    """The former NumPy packing: gathers from [ring vertices; wake row 1] and
-    [Γ; Γ_wake,0; 0] by the layout's index maps."""
-    has = tuple(w.rows > 0 for w in wakes)
-    lay = layout(geometry.shapes, has)
-    live = [w for w in wakes if w.rows > 0]
-    pts = np.concatenate([geometry.ring_verts]
-                         + [np.concatenate([w.vertices[1] for w in live]).T] * bool(live),
-                         axis=1)
-    gext = np.concatenate([gamma] + [w.gamma[0] for w in live] + [[0.0]])
-    sp, sm = lay[key + "_span"]
-    cp, cm = lay[key + "_chord"]
-    return (pts[:, lay[key + "_v"]], lay[key + "_off"], lay[key + "_rows"],
-            lay[key + "_cols"], gext[sp] - gext[sm], gext[cp] - gext[cm])
-
-
-def test_near_and_extended_packings_equal_numpy_gathers():
-    """``pack_near`` / ``pack_extended`` (one numba gather) equal the NumPy gathers they
-    replace exactly, with one wake still empty (the layout skips it)."""
-    lat = _two_surfaces()
-    s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.08]), wake_rows=6)
-    s.initialise(mode="impulsive")
-    for _ in range(3):
-        s.step()
-    s.wakes[1].gamma = s.wakes[1].gamma[:0]          # an empty wake
-    s.wakes[1].vertices = s.wakes[1].vertices[:1]
-    g = lat.geometry
-    gam = np.random.default_rng(5).standard_normal(lat.n_panels)
-    for got, ref in ((pack_near(g, s.wakes), _pack_numpy(g, s.wakes, 0 * gam, "near")),
-                     (pack_extended(g, s.wakes, gam), _pack_numpy(g, s.wakes, gam, "ext"))):
-        for a, b in zip(got, ref):
-            np.testing.assert_array_equal(a, b)
-
-
-@pytest.mark.parametrize("opts", [{"lu_refinement": 0},
-                                  {"aic_reuse_tol": 5e-3, "wake_reuse_tol": 5e-3}])
+@pytest.mark.parametrize("opts", [
+    {"numerics": UVLMNumerics(bound=DirectSolve(lu_refinement=0))},
+    {"numerics": UVLMNumerics(bound=DirectSolve(aic_reuse_tol=5e-3, lu_refinement=0),
+                              reuse=StepReuse(far_wake_tol=5e-3))}])
 def test_repeated_subiteration_equals_first_solve(opts):
     """A sub-iteration on the step's own (bent) lattice — rigid fit (identity), cached LU,
     bound velocity matrix, reused far wake — gives the loads of the step's first solve (new
-    LU, extended grid) to 1e-12 of their largest value: the fast paths change how the same
+    LU, bound rings summed directly) to 1e-12 of their largest value: the fast paths change how the same
     sums are formed, not the sums."""
     lat = _two_surfaces()
     s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.08]), wake_rows=8, **opts)
@@ -153,9 +120,9 @@ def test_overlapping_controls_still_rejected():
     column (every strip reaches the trailing edge): columns 0-3 and 3-6 raise, the adjacent
     strips 0-3 and 4-6 deflect."""
     lat = Lattice([rectangular_wing(4.0, 1.0, 3, 6)])
-    a = ControlSurface("a", "wing", 1, (0, 3))
-    b = ControlSurface("b", "wing", 2, (3, 6))
-    c = ControlSurface("c", "wing", 2, (4, 6))
+    a = FlapStrip("a", "wing", 1, (0, 3))
+    b = FlapStrip("b", "wing", 2, (3, 6))
+    c = FlapStrip("c", "wing", 2, (4, 6))
     with pytest.raises(ValueError, match="control 'b' overlaps another deflected control"):
         apply_controls(lat, [a, b], {"a": 0.1, "b": (0.1, 0.5)})
     out = apply_controls(lat, [a, c], {"a": 0.1, "c": -0.1})

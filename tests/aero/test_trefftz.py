@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, Lattice, Surface, trefftz_loads
+from gustenv.aero import UVLM, Lattice, SurfaceGrid, trefftz_loads
 
 from aero_helpers import rectangular_wing, uniform_flow
 from test_steady import FREESTREAM, LIFT_DIR, _elliptic
@@ -33,7 +33,7 @@ def test_trefftz_independent_of_frame_and_column_order():
     res = UVLM(Lattice([wing]), dt=1.0, background=uniform_flow(FREESTREAM)).steady()
     d0, _ = trefftz_loads(res, FREESTREAM, RHO)
     assert d0 > 0
-    flipped = Lattice([Surface("wing", wing.vertices[:, ::-1].copy())])
+    flipped = Lattice([SurfaceGrid("wing", wing.vertices[:, ::-1].copy())])
     res_f = UVLM(flipped, dt=1.0, background=uniform_flow(FREESTREAM)).steady()
     assert trefftz_loads(res_f, FREESTREAM, RHO)[0] == pytest.approx(d0, rel=1e-9)
     c, s = np.cos(0.3), np.sin(0.3)

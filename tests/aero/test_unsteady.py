@@ -4,7 +4,7 @@ harmonic responses). The 2D limit is a wing of span 1e4 chords with one spanwise
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, Lattice, Surface
+from gustenv.aero import UVLM, Lattice, SurfaceGrid
 
 from aero_helpers import rectangular_wing, uniform_flow
 
@@ -79,7 +79,7 @@ def _plunge(k, m, periods):
         verts[..., 2] -= h0 * (1 - np.cos(omega * t))
         vel = np.zeros_like(verts)
         vel[..., 2] = -h0 * omega * np.sin(omega * t)
-        return Lattice([Surface("wing", verts, vel)])
+        return Lattice([SurfaceGrid("wing", verts, vel)])
 
     solver = UVLM(lattice(0.0), dt=dt, background=uniform_flow([u, 0, 0]))
     solver.initialise(mode="impulsive")

@@ -132,19 +132,18 @@ def test_single_newton_correction_per_fsi_iteration_matches_the_converged_beam(s
 
 
 def test_default_uvlm_reuse_matches_the_exact_solves(sharpy_trim):
-    """The coupled step's UVLM defaults (far-wake reuse within 5 mm, AIC/velocity-matrix reuse
-    within 5 mm of a rigid motion, within a step's FSI iterations; wakes 3 m or more from a
-    surface coarsened 4x) against exact solves (UVLM_EXACT): through 1 s of regular von Kármán turbulence the root moments agree
-    to 2e-4 of the root OOP moment (measured 3e-5 on the flexible aircraft)."""
+    """The coupled step's UVLM numerics (``UVLMNumerics.coupled()``: refined bound solves,
+    far wake in float32 with distant rows merged, far wake and first wake row reused within a
+    step's FSI iterations) against exact solves (``UVLMNumerics.exact()``): through 1 s of
+    regular von Kármán turbulence the root moments agree to 2e-4 of the root OOP moment
+    (measured 3e-5 on the flexible aircraft)."""
+    from gustenv.aero import UVLMNumerics
     from gustenv.wind import von_karman
 
     wind = von_karman("regular", seed=5, duration=20.0)
     runs = []
-    from gustenv.sim.simulation import UVLM_EXACT
-
-    for opts in (None, UVLM_EXACT):
-        sim = Simulation(sharpy_trim.model, wind=wind, trim_result=sharpy_trim,
-                         uvlm_options=opts)
+    for num in (UVLMNumerics.coupled(), UVLMNumerics.exact()):
+        sim = Simulation(sharpy_trim.model, wind=wind, trim_result=sharpy_trim, numerics=num)
         runs.append(np.array([sim.step().root_loads for _ in range(40)]))
     oop = abs(runs[1][0, 0, 1])
     assert np.ptp(runs[1][:, 0, 1]) > 10.0
