@@ -21,7 +21,8 @@ Columns (median of ``--repeat`` calls, BLAS pinned to one thread), all in ms:
   matrix of the step's first solve are reused for lattices within 2 mm of a rigid motion.
 - re-solve: an unchanged lattice solved again (all influence reused). Exact.
 - step direct / FSI iter direct: ``UVLMNumerics.direct()`` (far wake in float32 with rows
-  merged at opening θ = 0.25, reused within 5 mm in a step; LU within 20 mm / 5e-3 rad, bound velocity matrix
+  merged at opening θ = 0.25, reused within 5 mm in a step; LU within 20 mm / 5e-3 rad,
+  bound velocity matrix
   within 5 mm of a rigid motion): ``step`` and a further ``solve`` of a deformed lattice.
 - step defaults / FSI iter defaults: the same with ``UVLMNumerics.coupled()``, the coupled
   simulation's numerics (the "refined" bound solver — cached LU refined against the bound

@@ -2,7 +2,8 @@
 
 The segment law is written once, :func:`segment_law` (generic over float64 and float32);
 the segment-list kernels, the blocked grid kernels here and the far-wake kernel of
-:mod:`gustenv.aero.farfield` all call it. Every kernel takes flat float64 arrays (no Python objects), works on a whole batch of targets
+:mod:`gustenv.aero.farfield` all call it. Every kernel takes flat float64 arrays (no Python
+objects), works on a whole batch of targets
 and sources in one call, and is compiled once per machine (``cache=True``). Sources are laid
 out coordinate-major, (3, ns), and the inner loop over sources is branch-free, so LLVM
 vectorises it (``fastmath``, ``error_model="numpy"``: no zero-division checks). The vortex lattice
@@ -143,13 +144,6 @@ def induced_velocity(targets, seg_a, seg_b, gamma, core, rc4, out):
     """
     nt = targets.shape[0]
     ns = seg_a.shape[1]
-    core2 = core * core
-    ax = seg_a[0]
-    ay = seg_a[1]
-    az = seg_a[2]
-    bx = seg_b[0]
-    by = seg_b[1]
-    bz = seg_b[2]
     for t in range(nt):
         px = targets[t, 0]
         py = targets[t, 1]
@@ -158,8 +152,8 @@ def induced_velocity(targets, seg_a, seg_b, gamma, core, rc4, out):
         uy = 0.0
         uz = 0.0
         for s in range(ns):
-            k, cx, cy, cz = _segment(px, py, pz, ax[s], ay[s], az[s], bx[s], by[s], bz[s],
-                                     core, rc4)
+            k, cx, cy, cz = _segment(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
+                                     seg_b[0, s], seg_b[1, s], seg_b[2, s], core, rc4)
             k *= gamma[s]
             ux += k * cx
             uy += k * cy
@@ -200,13 +194,6 @@ def normalwash_matrix(targets, normals, seg_a, seg_b, ring_p, ring_m, core, rc4,
     """
     nt = targets.shape[0]
     ns = seg_a.shape[1]
-    core2 = core * core
-    ax = seg_a[0]
-    ay = seg_a[1]
-    az = seg_a[2]
-    bx = seg_b[0]
-    by = seg_b[1]
-    bz = seg_b[2]
     w = np.empty(ns)
     hit = -1
     for t in range(nt):
@@ -218,8 +205,8 @@ def normalwash_matrix(targets, normals, seg_a, seg_b, ring_p, ring_m, core, rc4,
         nz = normals[t, 2]
         zero = 0
         for s in range(ns):
-            k, cx, cy, cz = _segment(px, py, pz, ax[s], ay[s], az[s], bx[s], by[s], bz[s],
-                                     core, rc4)
+            k, cx, cy, cz = _segment(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
+                                     seg_b[0, s], seg_b[1, s], seg_b[2, s], core, rc4)
             w[s] = k * (cx * nx + cy * ny + cz * nz)
             zero += k == 0.0
         for s in range(ns):

@@ -1,4 +1,4 @@
-"""Slow, obviously-correct NumPy reference of the Biot–Savart law, for the kernel tests.
+"""Slow, obviously-correct NumPy references of the aerodynamic kernels, for the tests.
 
 Rings are given by their four corners (no shared-segment bookkeeping), the segment formula
 is written as in Katz & Plotkin, *Low-Speed Aerodynamics* (2001), eq. 10.115, with the same
@@ -9,7 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["segment_velocity_reference", "ring_velocity_reference", "ring_aic_reference"]
+from gustenv.aero.forces import AeroResult
+from gustenv.aero.lattice import Lattice, cross
+
+__all__ = ["segment_velocity_reference", "ring_velocity_reference", "ring_aic_reference",
+           "compute_loads_reference", "station_loads_reference"]
 
 
 def segment_velocity_reference(targets, a, b, gamma, core, rc=0.0):
@@ -52,3 +56,57 @@ def ring_aic_reference(targets, normals, rings, core):
         v = ring_velocity_reference(targets, rings[r:r + 1], np.ones(1), core)
         aic[:, r] = np.einsum("ij,ij->i", v, normals)
     return aic
+
+
+def compute_loads_reference(lattice: Lattice, t: float, gamma: np.ndarray,
+                            gamma_dot: np.ndarray, v_mid: np.ndarray, rho: float) -> AeroResult:
+    """NumPy version of :func:`gustenv.aero.forces.compute_loads` (same result to
+    round-off)."""
+    g = lattice.geometry
+    dl = g.seg_b - g.seg_a
+    f_unit = rho * cross(v_mid, dl)
+    f_unit[g.trailing] = 0.0
+    gp = np.where(g.ring_p >= 0, gamma[np.maximum(g.ring_p, 0)], 0.0)
+    gm = np.where(g.ring_m >= 0, gamma[np.maximum(g.ring_m, 0)], 0.0)
+    seg_force = (gp - gm)[:, None] * f_unit
+    nb = gamma.shape[0]
+    panel = np.zeros((nb, 3))
+    okp = g.ring_p >= 0
+    okm = g.ring_m >= 0
+    for c in range(3):
+        panel[:, c] = (np.bincount(g.ring_p[okp], gp[okp] * f_unit[okp, c], minlength=nb)
+                       - np.bincount(g.ring_m[okm], gm[okm] * f_unit[okm, c], minlength=nb))
+    unsteady = (rho * g.unsteady_area * gamma_dot)[:, None] * g.normals
+    return AeroResult(lattice=lattice, t=float(t), gamma=gamma, gamma_dot=gamma_dot,
+                      segment_force=seg_force, segment_point=0.5 * (g.seg_a + g.seg_b),
+                      panel_force=panel + unsteady, panel_force_unsteady=unsteady)
+
+
+def station_loads_reference(result, name: str, points=None) -> tuple:
+    """NumPy version of :meth:`gustenv.aero.AeroResult.station_loads` of ``result``
+    (same result to round-off)."""
+    k, s, sl = result._slice(name)
+    g = result.lattice.geometry
+    if points is None:
+        ref = 0.5 * (s.vertices[0] + s.vertices[-1])
+    else:
+        ref = np.asarray(points, dtype=np.float64)
+    sel = g.seg_surface == k
+    col = g.seg_col[sel]
+    span = g.seg_spanwise[sel]
+    f = result.segment_force[sel]
+    x = result.segment_point[sel]
+    w = np.where(span, 0.5, 1.0)[:, None]
+    # each segment to its own column (half for spanwise ones), spanwise ones also half to
+    # the next column; the panels' unsteady forces half to each side
+    fu = 0.5 * result.panel_force_unsteady[sl].reshape(s.m, s.n, 3)
+    xu = g.unsteady_point[sl].reshape(s.m, s.n, 3)
+    pcol = np.broadcast_to(np.arange(s.n), (s.m, s.n)).ravel()
+    idx = np.concatenate([col, col[span] + 1, pcol, pcol + 1])
+    fc = np.concatenate([f * w, 0.5 * f[span], fu.reshape(-1, 3), fu.reshape(-1, 3)])
+    xc = np.concatenate([x, x[span], xu.reshape(-1, 3), xu.reshape(-1, 3)])
+    mc = np.cross(xc - ref[idx], fc)
+    nst = s.n + 1
+    forces = np.column_stack([np.bincount(idx, fc[:, i], nst) for i in range(3)])
+    moments = np.column_stack([np.bincount(idx, mc[:, i], nst) for i in range(3)])
+    return forces, moments

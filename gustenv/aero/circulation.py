@@ -131,12 +131,7 @@ class BoundSystem:
     motion of it (error ∝ the residual; measured in ``tests/aero/test_reuse.py``). The
     velocity matrix may have a tighter tolerance of its own, ``velocity_tol``; it is then
     rebuilt at the current geometry, without refactoring, when only it is out of tolerance.
-    On the flexible HALE flying open loop through turbulence the loads are far more sensitive
-    to the velocity matrix than to the AIC: over 40 steps, AIC within 50 mm and velocity
-    matrix within 5 mm keep the root moments within 0.051 N m of exact solves (both within
-    5 mm: 0.050) with 3 factorisations instead of 32. Deflected controls are different —
-    their panels rotate, which changes the AIC — so under random elevator and aileron
-    commands 20 mm / 5 mm doubles the error of 5 mm / 5 mm (0.18 against 0.088 N m).
+    The strategy's settings are validated by :class:`~gustenv.aero.numerics.DirectSolve`.
 
     Parameters
     ----------
@@ -161,10 +156,10 @@ class BoundSystem:
         With ``reuse_tol`` > 0, the LU is reused only if every panel normal is also within
         this angle [rad] of its rotated reference (:meth:`RigidReference.match`): a
         deflected flap turns its normals by the deflection while moving its vertices only
-        deflection × flap chord. Measured on the flexible HALE: ``reuse_tol`` 20 mm with
-        ``normal_tol`` 5e-3 rad and ``velocity_tol`` 5 mm — 16 instead of 32 factorisations
-        in 40 open-loop steps at the same accuracy, and under random elevator and aileron
-        commands as accurate as 5 mm alone (the deflection changes refactor each step).
+        deflection × flap chord.
+    increment_tol : float or None
+        Tolerance [m] of the refined solver's increment velocity matrix
+        (:meth:`increment_matrix`).
     """
 
     def __init__(self, core: float, reuse_tol: float | None = 0.0, rc: float = 0.0,

@@ -39,7 +39,7 @@ import numpy as np
 from gustenv.aero import _geometry
 from gustenv.aero.lattice import Lattice, cross
 
-__all__ = ["AeroResult", "compute_loads", "compute_loads_reference"]
+__all__ = ["AeroResult", "compute_loads"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,34 +152,6 @@ class AeroResult:
                                 forces, moments)
         return forces, moments
 
-    def station_loads_reference(self, name: str, points=None) -> tuple:
-        """NumPy version of :meth:`station_loads` (same result to round-off), for the tests."""
-        k, s, sl = self._slice(name)
-        g = self.lattice.geometry
-        if points is None:
-            ref = 0.5 * (s.vertices[0] + s.vertices[-1])
-        else:
-            ref = np.asarray(points, dtype=np.float64)
-        sel = g.seg_surface == k
-        col = g.seg_col[sel]
-        span = g.seg_spanwise[sel]
-        f = self.segment_force[sel]
-        x = self.segment_point[sel]
-        w = np.where(span, 0.5, 1.0)[:, None]
-        # each segment to its own column (half for spanwise ones), spanwise ones also half to
-        # the next column; the panels' unsteady forces half to each side
-        fu = 0.5 * self.panel_force_unsteady[sl].reshape(s.m, s.n, 3)
-        xu = g.unsteady_point[sl].reshape(s.m, s.n, 3)
-        pcol = np.broadcast_to(np.arange(s.n), (s.m, s.n)).ravel()
-        idx = np.concatenate([col, col[span] + 1, pcol, pcol + 1])
-        fc = np.concatenate([f * w, 0.5 * f[span], fu.reshape(-1, 3), fu.reshape(-1, 3)])
-        xc = np.concatenate([x, x[span], xu.reshape(-1, 3), xu.reshape(-1, 3)])
-        mc = np.cross(xc - ref[idx], fc)
-        nst = s.n + 1
-        forces = np.column_stack([np.bincount(idx, fc[:, i], nst) for i in range(3)])
-        moments = np.column_stack([np.bincount(idx, mc[:, i], nst) for i in range(3)])
-        return forces, moments
-
 
 def compute_loads(lattice: Lattice, t: float, gamma: np.ndarray, gamma_dot: np.ndarray,
                   v_mid: np.ndarray, rho: float) -> AeroResult:
@@ -209,26 +181,3 @@ def compute_loads(lattice: Lattice, t: float, gamma: np.ndarray, gamma_dot: np.n
     return AeroResult(lattice=lattice, t=float(t), gamma=gamma, gamma_dot=gamma_dot,
                       segment_force=seg_force, segment_point=seg_point,
                       panel_force=panel, panel_force_unsteady=unsteady)
-
-
-def compute_loads_reference(lattice: Lattice, t: float, gamma: np.ndarray,
-                            gamma_dot: np.ndarray, v_mid: np.ndarray, rho: float) -> AeroResult:
-    """NumPy version of :func:`compute_loads` (same result to round-off), for the tests."""
-    g = lattice.geometry
-    dl = g.seg_b - g.seg_a
-    f_unit = rho * cross(v_mid, dl)
-    f_unit[g.trailing] = 0.0
-    gp = np.where(g.ring_p >= 0, gamma[np.maximum(g.ring_p, 0)], 0.0)
-    gm = np.where(g.ring_m >= 0, gamma[np.maximum(g.ring_m, 0)], 0.0)
-    seg_force = (gp - gm)[:, None] * f_unit
-    nb = gamma.shape[0]
-    panel = np.zeros((nb, 3))
-    okp = g.ring_p >= 0
-    okm = g.ring_m >= 0
-    for c in range(3):
-        panel[:, c] = (np.bincount(g.ring_p[okp], gp[okp] * f_unit[okp, c], minlength=nb)
-                       - np.bincount(g.ring_m[okm], gm[okm] * f_unit[okm, c], minlength=nb))
-    unsteady = (rho * g.unsteady_area * gamma_dot)[:, None] * g.normals
-    return AeroResult(lattice=lattice, t=float(t), gamma=gamma, gamma_dot=gamma_dot,
-                      segment_force=seg_force, segment_point=0.5 * (g.seg_a + g.seg_b),
-                      panel_force=panel + unsteady, panel_force_unsteady=unsteady)

@@ -11,10 +11,12 @@ from gustenv.sim.flight import air_data, attitude, frame_quaternion
 from gustenv.sim.loads import root_moments
 from gustenv.sim.model import CoupledModel, SurfaceMap, build_model
 from gustenv.sim.placement import place_lattice
+from gustenv.sim.config import SimulationConfig
 from gustenv.sim.recorder import CHANNELS, SPANWISE_CHANNELS, Recorder
 from gustenv.sim.simulation import Simulation, StepResult
 from gustenv.sim.trim import StaticAeroelastic, TrimResult, trim
 
-__all__ = ["Simulation", "StepResult", "trim", "TrimResult", "StaticAeroelastic",
+__all__ = ["Simulation", "SimulationConfig", "StepResult", "trim", "TrimResult",
+           "StaticAeroelastic",
            "build_model", "CoupledModel", "SurfaceMap", "place_lattice", "root_moments",
            "Recorder", "CHANNELS", "SPANWISE_CHANNELS", "attitude", "air_data", "frame_quaternion"]

@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from gustenv._threads import single_threaded_blas
 from gustenv.aero import UVLM, UVLMNumerics
 from gustenv.errors import ConvergenceError
+from gustenv.sim.config import SimulationConfig
 from gustenv.sim.coupling import make_accelerator
 from gustenv.sim.flight import air_data, attitude, frame_quaternion
 from gustenv.sim.loads import root_moments
@@ -119,6 +120,10 @@ class Simulation:
         :meth:`~gustenv.aero.numerics.UVLMNumerics.exact` for exact solves).
     smooth_core : float
         Smooth (Vatistas) vortex-core radius of the UVLM [m] (0: hard cut-off only).
+
+    The settings are kept, validated, as ``config``
+    (:class:`~gustenv.sim.config.SimulationConfig`); :meth:`from_config` builds a simulation
+    from one.
     """
 
     def __init__(self, model: CoupledModel | str = "flexible", wind: WindField | None = None,
@@ -134,41 +139,46 @@ class Simulation:
             model = build_model(model)
         if not isinstance(model, CoupledModel):
             raise ValueError(f"model must be a CoupledModel or a preset name; got {model!r}")
-        self._init_args = dict(
-            model=model, wind=wind, dt=dt, airspeed=airspeed, rho=rho, gravity=gravity,
-            position=position, heading=heading, wake_panels=wake_panels, fsi_tol=fsi_tol,
-            relaxation=relaxation, max_fsi=max_fsi, damping=damping, rate_limits=rate_limits,
-            coupling=coupling, clamped=clamped, pitch=pitch, numerics=numerics,
-            smooth_core=smooth_core,
-            fsi_criterion=fsi_criterion, beam_iterations=beam_iterations)
-        if not (np.isfinite(dt) and dt > 0):
-            raise ValueError(f"dt must be > 0 s; got {dt}")
-        if not 0 < relaxation <= 1:
-            raise ValueError(f"relaxation must be in (0, 1]; got {relaxation}")
-        if fsi_criterion not in ("state", "loads"):
-            raise ValueError(f"fsi_criterion must be 'state' or 'loads'; got {fsi_criterion!r}")
-        self.fsi_criterion = fsi_criterion
-        if beam_iterations not in ("single", "converged"):
-            raise ValueError(f"beam_iterations must be 'single' or 'converged'; got "
-                             f"{beam_iterations!r}")
-        self.beam_iterations = beam_iterations
-        if int(wake_panels) != wake_panels or wake_panels < 1:
-            raise ValueError(f"wake_panels must be an integer >= 1; got {wake_panels}")
         self.model = model
         self.wind = wind if wind is not None else UniformWind()
-        self.dt = float(dt)
-        self.rho, self.gravity = float(rho), float(gravity)
-        self.fsi_tol, self.relaxation, self.max_fsi = fsi_tol, relaxation, int(max_fsi)
-        self.rate_limits = rate_limits
-        pos0 = np.asarray(position, dtype=float)
-        if pos0.shape != (3,) or not np.all(np.isfinite(pos0)):
-            raise ValueError(f"position must be 3 finite floats [m]; got {position}")
+        self.config = SimulationConfig(
+            dt=dt, airspeed=airspeed, rho=rho, gravity=gravity, position=tuple(position),
+            heading=heading, wake_panels=wake_panels, fsi_tol=fsi_tol, relaxation=relaxation,
+            max_fsi=max_fsi, damping=damping, rate_limits=rate_limits, coupling=coupling,
+            clamped=clamped, pitch=pitch, numerics=numerics, smooth_core=smooth_core,
+            fsi_criterion=fsi_criterion, beam_iterations=beam_iterations)
+        self._start(trim_result)
+
+    @classmethod
+    def from_config(cls, model: CoupledModel | str, config: SimulationConfig,
+                    wind: WindField | None = None,
+                    trim_result: TrimResult | None = None) -> "Simulation":
+        """A simulation of ``model`` in ``wind`` with the settings ``config``."""
+        if not isinstance(config, SimulationConfig):
+            raise ValueError(f"config must be a SimulationConfig; got {config!r}")
+        c = config
+        return cls(model, wind, c.dt, trim_result=trim_result,
+                   **{f.name: getattr(c, f.name) for f in fields(c) if f.name != "dt"})
+
+    def _start(self, trim_result: TrimResult | None) -> None:
+        """Trim (unless given or clamped) and place the aircraft at t = 0 as ``self.config``
+        says; build the UVLM, the integrator and the FSI accelerator."""
+        cfg = self.config
+        model = self.model
+        self.fsi_criterion = cfg.fsi_criterion
+        self.beam_iterations = cfg.beam_iterations
+        self.dt = float(cfg.dt)
+        self.rho, self.gravity = float(cfg.rho), float(cfg.gravity)
+        self.fsi_tol, self.relaxation, self.max_fsi = cfg.fsi_tol, cfg.relaxation, int(cfg.max_fsi)
+        self.rate_limits = cfg.rate_limits
+        pos0 = np.asarray(cfg.position, dtype=float)
         w0 = self.wind.velocity(pos0[None], 0.0)[0]
+        heading = cfg.heading
         if heading is None:
             horiz = np.hypot(w0[0], w0[1])
             heading = float(np.arctan2(-w0[1], -w0[0])) if horiz > 1e-9 else np.pi
         self.heading0 = float(heading)
-        self.clamped = bool(clamped)
+        self.clamped = bool(cfg.clamped)
         beam = model.beam
         ref = model.reference_node
         self.controls = {name: 0.0 for name in model.control_names}
@@ -177,13 +187,13 @@ class Simulation:
             # wind-tunnel mode: frame A fixed in G at the given pitch, reference node clamped
             self.trim_result = None
             self.thrust = 0.0
-            motion = FrameMotion(pos=pos0, quat=frame_quaternion(self.heading0, pitch))
+            motion = FrameMotion(pos=pos0, quat=frame_quaternion(self.heading0, cfg.pitch))
             beam = beam.with_clamped([ref])
             state = initial_state(beam, motion)
         else:
-            self.trim_result = trim_result or trim(model, airspeed=airspeed, rho=rho,
-                                                   gravity=gravity, dt=dt,
-                                                   wake_panels=wake_panels)
+            self.trim_result = trim_result or trim(model, airspeed=cfg.airspeed, rho=cfg.rho,
+                                                   gravity=cfg.gravity, dt=cfg.dt,
+                                                   wake_panels=cfg.wake_panels)
             tr = self.trim_result
             quat = frame_quaternion(self.heading0, tr.alpha)
             nose = np.array([np.cos(self.heading0), np.sin(self.heading0), 0.0])
@@ -197,18 +207,18 @@ class Simulation:
         self._station_nodes = np.concatenate([sm.nodes for sm in model.surfaces])
         lattice = self._lattice(state, self.controls, {})
         self.uvlm = UVLM(lattice, self.dt, rho=self.rho, background=self.wind,
-                         wake_rows=int(wake_panels), smooth_core=smooth_core,
-                         numerics=numerics)
+                         wake_rows=int(cfg.wake_panels), smooth_core=cfg.smooth_core,
+                         numerics=cfg.numerics)
         aero = self.uvlm.initialise(lattice, 0.0, mode="steady")
         self._aero_loads = self._nodal_loads(aero, state)
         self.integrator = NewmarkIntegrator(beam, self.dt, state, self._loads(self._aero_loads),
-                                            free=not self.clamped, damping=damping,
+                                            free=not self.clamped, damping=cfg.damping,
                                             reference_node=ref, reuse_tangent=False,
                                             motion=motion if self.clamped else None)
         self.state = self.integrator.state
         self.fsi_history: list[int] = []
         self.step_walls: list[float] = []    # wall time of each step of the last run() [s]
-        self.accelerator = make_accelerator(coupling, relaxation)
+        self.accelerator = make_accelerator(cfg.coupling, cfg.relaxation)
         # loads below ~1e-3 of the weight (at 1 g) never decide convergence
         self._load_floor = 1e-3 * beam.total_mass() * max(self.gravity, 9.81)
 
@@ -218,15 +228,15 @@ class Simulation:
         Returns the :class:`~gustenv.sim.trim.TrimResult`."""
         if self.clamped:
             raise ValueError("a clamped (wind-tunnel) simulation has no trim")
-        args = dict(self._init_args)
-        if airspeed is not None:
-            args["airspeed"] = float(airspeed)
         if airspeed is None and self.trim_result is not None:
             result = self.trim_result
         else:
-            result = trim(self.model, airspeed=args["airspeed"], rho=self.rho,
-                          gravity=self.gravity, dt=self.dt, wake_panels=args["wake_panels"])
-        self.__init__(**args, trim_result=result)
+            if airspeed is not None:
+                self.config = replace(self.config, airspeed=float(airspeed))
+            c = self.config
+            result = trim(self.model, airspeed=c.airspeed, rho=c.rho, gravity=c.gravity,
+                          dt=c.dt, wake_panels=c.wake_panels)
+        self._start(result)
         return result
 
     # ------------------------------------------------------------------ pieces

@@ -42,7 +42,8 @@ def test_all_moving_surface_equals_pitched_surface():
     ctl = [FlapStrip("elevator", "tail", 0)]
     c, s = np.cos(delta), np.sin(delta)
     rot = np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])     # x -> (c, 0, -s): TE down
-    pitched = Lattice([SurfaceGrid("tail", (w.vertices - w.vertices[0:1]) @ rot.T + w.vertices[0:1])])
+    pitched = Lattice([SurfaceGrid("tail", (w.vertices - w.vertices[0:1]) @ rot.T
+                                   + w.vertices[0:1])])
     solver = UVLM(lat, dt=0.1, background=uniform_flow([1.0, 0, 0]))
     a = solver.steady(apply_controls(lat, ctl, {"elevator": delta}))
     b = solver.steady(pitched)

@@ -9,10 +9,11 @@ import pytest
 
 from gustenv.aero import UVLM, FlapStrip, Lattice, SurfaceGrid, _geometry, _kernels
 from gustenv.aero.numerics import DirectSolve, StepReuse, UVLMNumerics
-from gustenv.aero._reference import ring_aic_reference, ring_velocity_reference
+from gustenv.aero._reference import (compute_loads_reference, ring_aic_reference,
+                                     ring_velocity_reference, station_loads_reference)
 from gustenv.aero.circulation import segment_gamma, velocity_from_segments
 from gustenv.aero.control import deflect_reference
-from gustenv.aero.forces import compute_loads, compute_loads_reference
+from gustenv.aero.forces import compute_loads
 from gustenv.aero.lattice import _ring_grid, cross, grid_segments
 from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
 
@@ -164,7 +165,7 @@ def test_load_kernels_match_numpy_reference():
         pts = rng.standard_normal((n + 1, 3))
         for p in (None, pts):
             f, m = res.station_loads(name, p)
-            f2, m2 = res.station_loads_reference(name, p)
+            f2, m2 = station_loads_reference(res, name, p)
             np.testing.assert_allclose(f, f2, rtol=0, atol=1e-12 * np.abs(f2).max())
             np.testing.assert_allclose(m, m2, rtol=0, atol=1e-12 * np.abs(m2).max())
 

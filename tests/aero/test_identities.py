@@ -40,7 +40,8 @@ def test_galilean_invariance():
     moving = UVLM(lat, dt=dt, background=None, wake_rows=15)
 
     def moved(t):
-        return Lattice([SurfaceGrid("wing", s.vertices - u * t, np.broadcast_to(-u, s.vertices.shape))
+        return Lattice([SurfaceGrid("wing", s.vertices - u * t,
+                                    np.broadcast_to(-u, s.vertices.shape))
                         for s in lat.surfaces])
 
     ra = fixed.initialise(mode="impulsive")

@@ -73,7 +73,8 @@ def test_geometry_targets_equal_numpy_construction():
 def test_repeated_subiteration_equals_first_solve(opts):
     """A sub-iteration on the step's own (bent) lattice — rigid fit (identity), cached LU,
     bound velocity matrix, reused far wake — gives the loads of the step's first solve (new
-    LU, bound rings summed directly) to 1e-12 of their largest value: the fast paths change how the same
+    LU, bound rings summed directly) to 1e-12 of their largest value: the fast paths change
+    how the same
     sums are formed, not the sums."""
     lat = _two_surfaces()
     s = UVLM(lat, dt=0.25, background=uniform_flow([1.0, 0.0, 0.08]), wake_rows=8, **opts)

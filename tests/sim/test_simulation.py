@@ -109,6 +109,31 @@ def test_trim_method_restarts_from_the_trimmed_state(sharpy_trim):
     fast = sim.trim(airspeed=12.0)
     assert fast.alpha < sharpy_trim.alpha
     assert sim.flight_state()["airspeed"] == pytest.approx(12.0, abs=1e-9)
+    assert sim.config.airspeed == 12.0 and sim.config.wake_panels == 20   # the rest kept
+
+
+def test_config_is_validated_and_rebuilds_the_simulation(sharpy_trim):
+    """The settings are one frozen SimulationConfig: bad values raise naming the field and
+    its range, and ``Simulation.from_config`` with the config of a simulation starts the same
+    flight (equal root loads after a step, to round-off)."""
+    import dataclasses
+
+    from gustenv.sim import SimulationConfig
+
+    for bad, match in (({"dt": 0.0}, "dt must be finite and > 0"),
+                       ({"wake_panels": 2.5}, "wake_panels must be an integer"),
+                       ({"fsi_criterion": "energy"}, "fsi_criterion must be one of"),
+                       ({"position": (0.0, np.nan, 10.0)}, "position must be 3 finite"),
+                       ({"numerics": {"bound": "direct"}}, "numerics must be")):
+        with pytest.raises(ValueError, match=match):
+            SimulationConfig(**bad)
+    sim = Simulation(sharpy_trim.model, trim_result=sharpy_trim, fsi_tol=2e-4)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        sim.config.dt = 0.01
+    again = Simulation.from_config(sharpy_trim.model, sim.config, trim_result=sharpy_trim)
+    assert again.config == sim.config and again.fsi_tol == 2e-4
+    np.testing.assert_allclose(again.step().root_loads, sim.step().root_loads, rtol=0,
+                               atol=1e-12 * abs(sharpy_trim.root_loads()).max())
 
 
 def test_single_newton_correction_per_fsi_iteration_matches_the_converged_beam(sharpy_trim):
