@@ -26,15 +26,17 @@ def _rings(P):
 
 
 def test_straight_segment_matches_infinite_line():
-    """A segment 2e4 long, seen from its middle at h = 0.3, induces Γ/(2πh) (Biot–Savart,
-    Katz & Plotkin 2001 eq. 2.72) perpendicular to it, to 1e-8 relative."""
+    """A segment 2e4 long, seen from its middle at h = 0.3, induces Γ/(2πh) times the
+    finite-length factor (Biot–Savart, Katz & Plotkin 2001 eq. 2.72) perpendicular to it, to
+    1e-12 relative: the law is evaluated without the cancellation of ``|r1||r2| + r1·r2``
+    beside a long segment (that form alone loses ~4e-8 here)."""
     a = np.array([[0.0, -1e4, 0.0]])
     b = np.array([[0.0, 1e4, 0.0]])
     out = np.zeros((1, 3))
     _kernels.induced_velocity(np.array([[0.3, 0.0, 0.0]]), _cm(a), _cm(b), np.array([2.0]),
                               1e-6, 0.0, out)
-    expected = 2.0 / (2 * np.pi * 0.3) * (1 - 0.5 * (0.3 / 1e4) ** 2)
-    np.testing.assert_allclose(out[0], [0.0, 0.0, -expected], rtol=1e-8, atol=1e-14)
+    expected = 2.0 / (2 * np.pi * 0.3) / np.sqrt(1 + (0.3 / 1e4) ** 2)
+    np.testing.assert_allclose(out[0], [0.0, 0.0, -expected], rtol=1e-12, atol=1e-14)
 
 
 def test_square_ring_centre_velocity():
