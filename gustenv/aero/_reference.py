@@ -10,10 +10,11 @@ from __future__ import annotations
 import numpy as np
 
 from gustenv.aero.forces import AeroResult
-from gustenv.aero.lattice import Lattice, cross
+from gustenv.aero.circulation import segment_gamma
+from gustenv.aero.lattice import Lattice, cross, grid_segments
 
 __all__ = ["segment_velocity_reference", "ring_velocity_reference", "ring_aic_reference",
-           "compute_loads_reference", "station_loads_reference"]
+           "compute_loads_reference", "station_loads_reference", "wake_segments"]
 
 
 def segment_velocity_reference(targets, a, b, gamma, core, rc=0.0):
@@ -110,3 +111,21 @@ def station_loads_reference(result, name: str, points=None) -> tuple:
     forces = np.column_stack([np.bincount(idx, fc[:, i], nst) for i in range(3)])
     moments = np.column_stack([np.bincount(idx, mc[:, i], nst) for i in range(3)])
     return forces, moments
+
+
+def wake_segments(wakes) -> tuple:
+    """Unique segments (ns, 3), (ns, 3) [m] and net circulations (ns,) [m²/s] of all
+    :class:`~gustenv.aero.wake.Wake` s: the segment form of the wake, for the segment kernels
+    (the solver uses :func:`gustenv.aero.wake.wake_grids`)."""
+    sa, sb, sg = [], [], []
+    for w in wakes:
+        if w.rows == 0:
+            continue
+        ia, ib, rp, rm, *_ = grid_segments(w.rows, w.n)
+        V = w.vertices.reshape(-1, 3)
+        sa.append(V[ia])
+        sb.append(V[ib])
+        sg.append(segment_gamma(rp, rm, w.gamma.reshape(-1)))
+    if not sa:
+        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0)
+    return np.concatenate(sa), np.concatenate(sb), np.concatenate(sg)

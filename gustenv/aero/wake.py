@@ -18,9 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from gustenv.aero import _kernels
-from gustenv.aero.lattice import grid_segments
 
-__all__ = ["Wake", "wake_segments", "wake_grids", "velocity_from_grids"]
+__all__ = ["Wake", "wake_grids", "velocity_from_grids"]
 
 
 class Wake:
@@ -87,38 +86,6 @@ class Wake:
         """Error-message name of flat vertex ``i``."""
         return (f"wake vertex (row {i // (self.n + 1)}, column {i % (self.n + 1)}) of "
                 f"surface {self.name!r}")
-
-
-def wake_segments(wakes) -> tuple:
-    """Unique segments of all wakes with their net circulations (segment form of the wake,
-    for the segment kernels; the solver itself uses :func:`wake_grids`).
-
-    Parameters
-    ----------
-    wakes : sequence of Wake
-
-    Returns
-    -------
-    seg_a, seg_b : (ns, 3) float64
-        Segment ends [m].
-    gamma : (ns,) float64
-        Net circulation [m²/s].
-    """
-    sa, sb, sg = [], [], []
-    for w in wakes:
-        if w.rows == 0:
-            continue
-        ia, ib, rp, rm, *_ = grid_segments(w.rows, w.n)
-        V = w.vertices.reshape(-1, 3)
-        g = w.gamma.reshape(-1)
-        net = (np.where(rp >= 0, g[np.maximum(rp, 0)], 0.0)
-               - np.where(rm >= 0, g[np.maximum(rm, 0)], 0.0))
-        sa.append(V[ia])
-        sb.append(V[ib])
-        sg.append(net)
-    if not sa:
-        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0)
-    return np.concatenate(sa), np.concatenate(sb), np.concatenate(sg)
 
 
 def _net(w: "Wake"):

@@ -107,7 +107,8 @@ def test_grid_kernel_matches_segments_and_reference():
     """The vertex-sharing wake-grid kernel equals the segment kernel and the ring-by-ring
     NumPy reference on two random warped wakes (1e-11), and near + far = all rows."""
     from gustenv.aero.circulation import velocity_from_segments
-    from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids, wake_segments
+    from gustenv.aero._reference import wake_segments
+    from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
 
     rng = np.random.default_rng(4)
     wakes = []
@@ -133,7 +134,8 @@ def test_smooth_core_vatistas_profile_and_reference():
     h = 0.05, 0.1, 0.3 m from its middle (Vatistas 1991, n = 2; 1e-8), and the segment and
     grid kernels equal the NumPy reference with the same core on a random wake (1e-11)."""
     from gustenv.aero.circulation import velocity_from_segments
-    from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids, wake_segments
+    from gustenv.aero._reference import wake_segments
+    from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
 
     rc = 0.1
     h = np.array([0.05, 0.1, 0.3])
