@@ -2,7 +2,8 @@
 
 Use::
 
-    uvlm = UVLM(lattice, dt=0.025, rho=1.225, background=wind, wake_rows=20)
+    uvlm = UVLM(lattice, dt=0.025, rho=1.225, background=wind, wake_rows=20,
+                numerics=UVLMNumerics.coupled())     # default: UVLMNumerics.exact()
     res0 = uvlm.initialise(t=0.0, mode="steady")     # or "impulsive"
     for n in range(1, 100):
         res = uvlm.step(new_lattice, t=n * 0.025)     # advance() then solve()
