@@ -29,7 +29,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["segment_law", "block_segment", "accumulate_segments", "BLOCK",
-           "induced_velocity", "normalwash_matrix", "grid_velocity_blocked",
+           "induced_velocity", "normalwash_matrix",
            "grid_normalwash_blocked", "grid_ring_velocity_blocked"]
 
 _INV_4PI = 1.0 / (4.0 * np.pi)
@@ -294,43 +294,6 @@ def _block_vectors(targets, t0, vx, vy, vz, R, tp):
     return nb
 
 
-@njit(**_OPTS)
-def grid_velocity_blocked(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out):
-    """Velocity induced by vortex-lattice *grids*, accumulated into ``out`` (nt, 3) [m/s].
-
-    Grid g has (rows[g]+1) × (cols[g]+1) vertices, flat and row-major from ``vert_off[g]`` in
-    ``verts`` (3, nv) [m]. ``g_span[a]`` is the net circulation [m²/s] of the spanwise segment
-    from vertex a to a+1 and ``g_chord[a]`` that of the chordwise segment from a to
-    a + cols[g] + 1; both are zero where there is no such segment (end of a row, last row).
-    Targets go in blocks of 16: per block the relative vectors to every vertex are formed
-    once, then every segment is evaluated for the 16 targets at once (vectorised), with the
-    cut-off ``core`` [m] and smooth core ``rc4`` = r_c⁴ [m⁴] of the module docstring.
-    """
-    nv = verts.shape[1]
-    cs, ss, cc, sc = _grid_cutoffs(verts, vert_off, rows, cols, core, rc4)
-    R = np.empty((nv, 4, BLOCK))
-    tp = np.empty((3, BLOCK))
-    ux = np.empty(BLOCK)
-    uy = np.empty(BLOCK)
-    uz = np.empty(BLOCK)
-    for t0 in range(0, targets.shape[0], BLOCK):
-        nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
-        ux[:] = 0.0
-        uy[:] = 0.0
-        uz[:] = 0.0
-        if nv > 1:
-            accumulate_segments(R, 0, nv - 1, 1, g_span, cs, ss, rc4, 0.0, _INV_4PI, core,
-                                ux, uy, uz)
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            accumulate_segments(R, vert_off[g], vert_off[g] + rows[g] * st, st, g_chord, cc,
-                                sc, rc4, 0.0, _INV_4PI, core, ux, uy, uz)
-        for j in range(nb):
-            out[t0 + j, 0] += ux[j]
-            out[t0 + j, 1] += uy[j]
-            out[t0 + j, 2] += uz[j]
-
-
 @njit(inline="always", **_OPTS)
 def _block_normalwash(R, N, a0, a1, step, cut, smooth, core, w, zero):
     """Normal-wash of the unit segments a -> a + step, a in [a0, a1), at one block of
@@ -348,8 +311,9 @@ def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_
                             out):
     """AIC of unit-circulation rings laid out as grids, overwritten into ``out`` (nt, nr) [1/m].
 
-    Surface g has a ring-vertex grid laid out as in :func:`grid_velocity_blocked` and
-    rows[g] × cols[g] rings numbered from ``ring_off[g]``; ``out[t, r]`` is the velocity along
+    Surface g has (rows[g]+1) × (cols[g]+1) ring vertices, flat and row-major from
+    ``vert_off[g]`` in ``verts`` (3, nv) [m], and rows[g] × cols[g] rings numbered from
+    ``ring_off[g]``; ``out[t, r]`` is the velocity along
     ``normals[t]`` induced at ``targets[t]`` by ring r of unit circulation. Per block of 16
     targets each segment's normal-wash is computed once and every ring gathers its four
     sides (leading +, trailing −, outer side +, inner side −).

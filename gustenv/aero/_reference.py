@@ -14,7 +14,8 @@ from gustenv.aero.circulation import segment_gamma
 from gustenv.aero.lattice import Lattice, cross, grid_segments
 
 __all__ = ["segment_velocity_reference", "ring_velocity_reference", "ring_aic_reference",
-           "compute_loads_reference", "station_loads_reference", "wake_segments"]
+           "compute_loads_reference", "station_loads_reference", "wake_segments",
+           "far_wake_segments"]
 
 
 def segment_velocity_reference(targets, a, b, gamma, core, rc=0.0):
@@ -116,7 +117,7 @@ def station_loads_reference(result, name: str, points=None) -> tuple:
 def wake_segments(wakes) -> tuple:
     """Unique segments (ns, 3), (ns, 3) [m] and net circulations (ns,) [m²/s] of all
     :class:`~gustenv.aero.wake.Wake` s: the segment form of the wake, for the segment kernels
-    (the solver uses :func:`gustenv.aero.wake.wake_grids`)."""
+    (the solver packs it as ring grids, :func:`gustenv.aero.farfield.pack_far_wake`)."""
     sa, sb, sg = [], [], []
     for w in wakes:
         if w.rows == 0:
@@ -129,3 +130,24 @@ def wake_segments(wakes) -> tuple:
     if not sa:
         return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0)
     return np.concatenate(sa), np.concatenate(sb), np.concatenate(sg)
+
+
+def far_wake_segments(wakes) -> tuple:
+    """:func:`wake_segments` of the far part of the wakes (ring rows ≥ 1 and the spanwise
+    segment on vertex row 1, ``Γ_1 − Γ_0``): the wakes without their first row, plus that
+    row's trailing side (−Γ_0) on vertex row 1."""
+    from gustenv.aero.wake import Wake
+    tails, sa, sb, sg = [], [], [], []
+    for w in wakes:
+        if w.rows == 0:
+            continue
+        t = Wake(w.name, w.n, None)
+        t.vertices, t.gamma = w.vertices[1:], w.gamma[1:]
+        tails.append(t)
+        sa.append(w.vertices[1, :-1])
+        sb.append(w.vertices[1, 1:])
+        sg.append(-w.gamma[0])
+    a, b, g = wake_segments(tails)
+    if not sa:
+        return a, b, g
+    return (np.concatenate([a] + sa), np.concatenate([b] + sb), np.concatenate([g] + sg))

@@ -28,8 +28,10 @@ register, reciprocal estimates) and each wake's sum at a block is added to float
 relative error, far below the discretisation; ~1.7× faster on this project's reference core
 (AMD znver1).
 
-With θ = 0 and double precision the result equals
-:func:`gustenv.aero.wake.velocity_from_grids` of the ``"far"`` packing to round-off.
+With θ = 0 and double precision the evaluation is exact (the Biot–Savart sum of every
+segment). The same kernel evaluates every ring grid of a solve: the far wake
+(:func:`pack_far_wake`), the first wake row (:func:`pack_near_row`, exact) and the bound rings
+(:func:`pack_lattice`).
 """
 
 from __future__ import annotations
@@ -43,7 +45,7 @@ from numba import njit
 from gustenv.aero._kernels import BLOCK, accumulate_segments
 from gustenv.aero.numerics import PRECISIONS
 
-__all__ = ["FarWake", "pack_far_wake", "pack_ring_grids", "pack_lattice", "lattice_layout",
+__all__ = ["FarWake", "pack_far_wake", "pack_near_row", "pack_ring_grids", "pack_lattice", "lattice_layout",
            "far_wake_velocity", "MAX_MERGE"]
 
 #: Most ring rows merged into one.
@@ -115,10 +117,23 @@ def _grid_layout(shapes: tuple) -> dict:
 
 
 def pack_far_wake(wakes) -> FarWake:
-    """Pack the wakes (sequence of :class:`~gustenv.aero.wake.Wake`); those with no rows are
-    left out."""
+    """Pack the wakes (sequence of :class:`~gustenv.aero.wake.Wake`) for their far part (ring
+    rows ≥ 1 and the spanwise segment between rows 0 and 1); those with no rows are left
+    out."""
     live = [w for w in wakes if w.rows > 0]
     return pack_ring_grids([w.vertices for w in live], [w.gamma for w in live])
+
+
+def pack_near_row(wakes) -> FarWake:
+    """Pack the first ring row of every wake with rows (vertex rows 0–1, row 0 on the
+    trailing-edge ring line): its spanwise segment on the trailing-edge line and its two
+    chordwise sides, behind an unevaluated zero row and continued by its own circulation (the
+    spanwise segment on vertex row 1 is :func:`pack_far_wake`'s). Near + far = the whole
+    wake."""
+    live = [w for w in wakes if w.rows > 0]
+    return pack_ring_grids([np.concatenate([w.vertices[:1], w.vertices[:2]]) for w in live],
+                           [np.concatenate([np.zeros((1, w.n)), w.gamma[:1]]) for w in live],
+                           [w.gamma[0] for w in live])
 
 
 @lru_cache(maxsize=64)
@@ -149,7 +164,7 @@ def pack_lattice(geometry, gamma) -> FarWake:
     """The bound rings of a lattice (``geometry``, circulations ``gamma`` (nb,) [m²/s]) as
     ring grids for :func:`far_wake_velocity`: per surface, its ring vertices behind an
     unevaluated zero row, closed on the trailing-edge ring line (``−Γ_TE``; the first wake
-    row, ``wake_grids(wakes, "near")``, carries ``+Γ_wake,0`` there). With the
+    row, :func:`pack_near_row`, carries ``+Γ_wake,0`` there). With the
     far-wake kernel the bound velocity at all solve targets costs one blocked (optionally
     merged and float32) pass. One gather with the cached :func:`lattice_layout`."""
     lay = lattice_layout(geometry.shapes)

@@ -152,11 +152,6 @@ class FarField:
             raise ValueError(f"precision must be one of {sorted(PRECISIONS)}; got "
                              f"{self.precision!r}")
 
-    @property
-    def exact(self) -> bool:
-        """Every row in double precision."""
-        return self.opening == 0.0 and self.precision == "double"
-
 
 @dataclass(frozen=True)
 class StepReuse:

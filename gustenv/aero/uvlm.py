@@ -31,12 +31,12 @@ from gustenv.aero import _fastpath
 from gustenv.aero.background import Background, PointBlock
 from gustenv.aero.circulation import (BoundSystem, DirectBound, segment_gamma,
                                       velocity_from_segments, wake_strip_segments)
-from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_lattice
+from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_lattice, pack_near_row
 from gustenv.aero.forces import AeroResult, compute_loads
 from gustenv.aero.lattice import Lattice
 from gustenv.aero.numerics import FarField, RefinedSolve, UVLMNumerics
 from gustenv.aero.refined import RefinedBound
-from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
+from gustenv.aero.wake import Wake
 
 __all__ = ["UVLM", "StepCache"]
 
@@ -237,9 +237,8 @@ class UVLM:
         targets = g.targets
         vb = self._bg.get(step, targets, lambda idx: self._sample_targets(lattice, idx))
         v_far = self._far.get(step, targets, lambda idx: self._far_velocity_at(g, idx))
-        v_near = self._near.get(step, targets, lambda idx: velocity_from_grids(
-            np.ascontiguousarray(targets), wake_grids(self.wakes, "near"), self.core,
-            rc=self.rc))
+        v_near = self._near.get(step, targets, lambda idx: far_wake_velocity(
+            targets, g.target_surface, pack_near_row(self.wakes), core=self.core, rc=self.rc))
         rhs = np.empty(nc)
         _fastpath.known_rhs(vb, v_far, v_near, g.colloc_vel, g.normals, rhs)
         gamma, v_bound = self._bound.solve(
@@ -308,9 +307,6 @@ class UVLM:
         if idx is not None:
             targets, surf = np.ascontiguousarray(targets[idx]), surf[idx]
         f = self.numerics.far_field
-        if f.exact:
-            return velocity_from_grids(targets, wake_grids(self.wakes, "far"), self.core,
-                                       rc=self.rc)
         if self._far_pack is None:
             self._far_pack = pack_far_wake(self.wakes)
         return far_wake_velocity(targets, surf, self._far_pack, core=self.core, rc=self.rc,

@@ -17,9 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gustenv.aero import _kernels
-
-__all__ = ["Wake", "wake_grids", "velocity_from_grids"]
+__all__ = ["Wake"]
 
 
 class Wake:
@@ -86,75 +84,3 @@ class Wake:
         """Error-message name of flat vertex ``i``."""
         return (f"wake vertex (row {i // (self.n + 1)}, column {i % (self.n + 1)}) of "
                 f"surface {self.name!r}")
-
-
-def _net(w: "Wake"):
-    """Net spanwise (K+1, N) and chordwise (K, N+1) segment circulations of a wake."""
-    g = w.gamma
-    pad = np.zeros((1, w.n))
-    span = np.concatenate([g, pad]) - np.concatenate([pad, g])
-    z = np.zeros((g.shape[0], 1))
-    chord = np.concatenate([z, g], axis=1) - np.concatenate([g, z], axis=1)
-    return span, chord
-
-
-def wake_grids(wakes, part: str = "all") -> tuple:
-    """All wakes packed for :func:`gustenv.aero._kernels.grid_velocity_blocked`.
-
-    Parameters
-    ----------
-    wakes : sequence of Wake
-    part : {"all", "near", "far"}
-        "near": the first ring row (vertex rows 0–1, moving with the trailing edge within a
-        step: the spanwise segments of row 0 and the chordwise ones of the first row);
-        "far": everything else (fixed in G during a step). near + far = all.
-
-    Returns
-    -------
-    tuple
-        ``(verts (3, nv), vert_off, rows, cols, g_span (nv,), g_chord (nv,))``.
-    """
-    vs, vo, rw, cl, gs, gc = [], [], [], [], [], []
-    nv = 0
-    for w in wakes:
-        k = w.rows
-        if k == 0:
-            continue
-        span, chord = _net(w)
-        if part == "all":
-            V, sp, ch = w.vertices, span, chord
-        elif part == "near":
-            sp = np.concatenate([span[:1], np.zeros_like(span[:1])])
-            V, ch = w.vertices[:2], chord[:1]
-        elif part == "far":
-            V, sp, ch = w.vertices[1:], span[1:], chord[1:]
-        else:
-            raise ValueError(f"part must be 'all', 'near' or 'far'; got {part!r}")
-        r = V.shape[0]
-        vs.append(V.reshape(-1, 3))
-        vo.append(nv)
-        rw.append(r - 1)
-        cl.append(w.n)
-        gs.append(np.concatenate([sp, np.zeros((r, 1))], axis=1).reshape(-1))
-        gc.append(np.concatenate([ch, np.zeros((1, w.n + 1))], axis=0).reshape(-1))
-        nv += r * (w.n + 1)
-    ints = [np.array(x, dtype=np.int64) for x in (vo, rw, cl)]
-    verts = (np.ascontiguousarray(np.concatenate(vs).T) if vs else np.zeros((3, 0)))
-    flt = [np.concatenate(x) if x else np.zeros(0) for x in (gs, gc)]
-    return verts, ints[0], ints[1], ints[2], flt[0], flt[1]
-
-
-def velocity_from_grids(targets: np.ndarray, packed: tuple, core: float,
-                        out: np.ndarray | None = None, rc: float = 0.0) -> np.ndarray:
-    """Velocity (nt, 3) [m/s] at ``targets`` induced by packed wake grids (:func:`wake_grids`).
-
-    ``core`` is the hard cut-off radius [m], ``rc`` the smooth (Vatistas) core radius [m].
-    Evaluated by :func:`~gustenv.aero._kernels.grid_velocity_blocked`.
-    """
-    if out is None:
-        out = np.zeros((targets.shape[0], 3))
-    verts, vo, rw, cl, gs, gc = packed
-    if rw.size and targets.shape[0]:
-        _kernels.grid_velocity_blocked(np.ascontiguousarray(targets), verts, vo, rw, cl, gs,
-                                       gc, float(core), float(rc) ** 4, out)
-    return out

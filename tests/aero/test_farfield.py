@@ -1,4 +1,4 @@
-"""The far-wake evaluator (:mod:`gustenv.aero.farfield`) against the exact grid kernel:
+"""The far-wake evaluator (:mod:`gustenv.aero.farfield`) against the segment kernel:
 exact rows in double precision to round-off, float32 to single-precision round-off, merged
 rows exact for a steady (straight, row-invariant) wake and second order in the opening θ
 otherwise, and the UVLM option on a wing-and-tail flight against the exact solve."""
@@ -7,8 +7,10 @@ import numpy as np
 import pytest
 
 from gustenv.aero import UVLM, Lattice
-from gustenv.aero.farfield import far_wake_velocity, pack_far_wake
-from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
+from gustenv.aero._reference import far_wake_segments, wake_segments
+from gustenv.aero.circulation import velocity_from_segments
+from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_near_row
+from gustenv.aero.wake import Wake
 
 from aero_helpers import rectangular_wing, uniform_flow
 
@@ -35,13 +37,13 @@ def _targets(rng, nt, span=8.0):
 
 
 def _exact(targets, wakes, core=1e-6, rc=0.0):
-    return velocity_from_grids(targets, wake_grids(wakes, "far"), core, rc=rc)
+    return velocity_from_segments(targets, *far_wake_segments(wakes), core, rc=rc)
 
 
 @pytest.mark.parametrize("rc", [0.0, 0.3])
-def test_exact_rows_in_double_equal_the_grid_kernel(rc):
-    """θ = 0, double precision: the same sum of Biot–Savart segments as
-    :func:`velocity_from_grids` on the "far" packing (rows >= 1), so equal to round-off
+def test_exact_rows_in_double_equal_the_segment_kernel(rc):
+    """θ = 0, double precision: the same sum of Biot–Savart segments as the segment kernel on
+    the far part of the wakes (rows >= 1), so equal to round-off
     (1e-12 relative), with the hard core and with a 0.3 m Vatistas core; wakes of
     different sizes and one of a single row (its far part is the closing segment alone),
     targets far from the origin of G (a kilometre flown)."""
@@ -150,7 +152,7 @@ def test_uvlm_far_wake_options_against_the_exact_solve():
 def test_lattice_packing_with_the_wake_equals_the_grid_kernels():
     """:func:`pack_lattice` (the bound rings, closed on the trailing-edge ring line) plus the
     first wake row and :func:`pack_far_wake`, at θ = 0 in double precision, equal the bound
-    segments summed one by one plus the whole wake as grids (:func:`wake_grids`) to
+    segments plus the whole wake's segments summed one by one (the segment kernel) to
     round-off at the collocation and force points of a wing and tail after 6 steps (a wake
     with a shed history), and with no wake rows yet (an impulsive start: the bound rings
     alone)."""
@@ -168,8 +170,8 @@ def test_lattice_packing_with_the_wake_equals_the_grid_kernels():
         gam = res.gamma
         ref = velocity_from_segments(targets, g.seg_a, g.seg_b,
                                      segment_gamma(g.ring_p, g.ring_m, gam), 1e-6)
-        ref = velocity_from_grids(targets, wake_grids(s.wakes), 1e-6, out=ref)
-        v = velocity_from_grids(targets, wake_grids(s.wakes, "near"), 1e-6)
+        ref = velocity_from_segments(targets, *wake_segments(s.wakes), 1e-6, out=ref)
+        v = far_wake_velocity(targets, g.target_surface, pack_near_row(s.wakes), core=1e-6)
         v = far_wake_velocity(targets, g.target_surface, pack_far_wake(s.wakes), core=1e-6,
                               out=v)
         v = far_wake_velocity(targets, g.target_surface, pack_lattice(g, gam), core=1e-6,

@@ -1,5 +1,5 @@
 """The fast paths of the solver against their slow, obviously-correct references: the
-blocked grid kernels (AIC, velocity matrix, wake velocity), the numba lattice geometry,
+blocked grid kernels (AIC, velocity matrix), the numba lattice geometry,
 control deflection and load kernels, LU refinement (exact to round-off), and the two
 explicit approximations (far-wake reuse, AIC reuse for a deforming lattice) with their
 measured errors."""
@@ -15,7 +15,6 @@ from gustenv.aero.circulation import segment_gamma, velocity_from_segments
 from gustenv.aero.control import deflect_reference
 from gustenv.aero.forces import compute_loads
 from gustenv.aero.lattice import _ring_grid, cross, grid_segments
-from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
 
 from aero_helpers import rectangular_wing, uniform_flow
 
@@ -43,10 +42,9 @@ def _packed(grids):
 def test_grid_kernels_match_reference():
     """The blocked grid kernels equal the ring-by-ring NumPy reference on two packed random
     warped grids (Katz & Plotkin 2001, eq. 10.115, in ``_reference``): the AIC (1e-11), the
-    velocity matrix per unit ring circulation and the wake-grid velocity (15 targets: one
-    padded block; 40: two full blocks and a partial one; hard and 0.05 m smooth core;
-    accumulating into ``out``, 1e-11); a target on a bound segment is reported as a
-    crossing, with its index."""
+    velocity matrix per unit ring circulation (15 targets: one padded block; 40: two full
+    blocks and a partial one; hard and 0.05 m smooth core, 1e-11); a target on a bound
+    segment is reported as a crossing, with its index."""
     rng = np.random.default_rng(12)
     grids = [_random_grid(rng, 2, 3), _random_grid(rng, 3, 2, z=2.0)]
     verts, off, rows, cols = _packed(grids)
@@ -76,17 +74,6 @@ def test_grid_kernels_match_reference():
     assert _kernels.grid_normalwash_blocked(two, np.concatenate([nrm[:3], nrm[:1]]), verts,
                                             off, rows, cols, ring_off, 1e-6, 0.0,
                                             np.empty((4, 12))) == 3
-    w = Wake("w", 3, None)
-    w.vertices = grids[0]
-    w.gamma = rng.standard_normal((2, 3))
-    pk = wake_grids([w])
-    for nt in (15, 40):
-        tt = rng.uniform(-1, 4, (nt, 3))
-        for rc in (0.0, 0.05):
-            out = np.ones((nt, 3))
-            _kernels.grid_velocity_blocked(tt, *pk, 1e-6, rc ** 4, out)
-            ref = ring_velocity_reference(tt, _rings(w.vertices), w.gamma.reshape(-1), 1e-6, rc)
-            np.testing.assert_allclose(out - 1.0, ref, rtol=1e-11, atol=1e-12)
 
 
 def _geometry_reference(lat):
@@ -195,7 +182,7 @@ def test_force_point_velocity_bound_pass_equals_segment_sum():
     """The bound rings packed as grids (:func:`gustenv.aero.farfield.pack_lattice`, closed
     on the trailing-edge ring line) plus the first wake row give the same force-point
     velocity as the bound segments plus the near-wake grid summed separately (1e-11)."""
-    from gustenv.aero.farfield import far_wake_velocity, pack_lattice
+    from gustenv.aero.farfield import far_wake_velocity, pack_lattice, pack_near_row
     lat, s = _setup()
     g = lat.geometry
     for k, w in enumerate(s.wakes):
@@ -203,10 +190,11 @@ def test_force_point_velocity_bound_pass_equals_segment_sum():
     gam = np.random.default_rng(16).standard_normal(lat.n_panels)
     f = ~g.trailing
     mids = 0.5 * (g.seg_a[f] + g.seg_b[f])
-    ref = velocity_from_grids(mids, wake_grids(s.wakes, "near"), 1e-6)
+    near = pack_near_row(s.wakes)
+    ref = far_wake_velocity(mids, g.seg_surface[f], near, core=1e-6)
     velocity_from_segments(mids, g.seg_a, g.seg_b, segment_gamma(g.ring_p, g.ring_m, gam),
                            1e-6, out=ref)
-    got = velocity_from_grids(mids, wake_grids(s.wakes, "near"), 1e-6)
+    got = far_wake_velocity(mids, g.seg_surface[f], near, core=1e-6)
     far_wake_velocity(mids, g.seg_surface[f], pack_lattice(g, gam), core=1e-6, out=got)
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())
 

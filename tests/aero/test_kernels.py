@@ -103,12 +103,14 @@ def test_core_cutoff_and_crossing_flag():
                                       -np.ones(1, np.int64), 1e-6, 0.0, aic) == -1
 
 
-def test_grid_kernel_matches_segments_and_reference():
-    """The vertex-sharing wake-grid kernel equals the segment kernel and the ring-by-ring
-    NumPy reference on two random warped wakes (1e-11), and near + far = all rows."""
+def test_ring_grid_kernel_matches_segments_and_reference():
+    """The wake packed as ring grids — first row (``pack_near_row``) plus the rest
+    (``pack_far_wake``), evaluated by the far-field kernel exactly — equals the segment
+    kernel and the ring-by-ring NumPy reference on two random warped wakes (1e-11)."""
     from gustenv.aero.circulation import velocity_from_segments
     from gustenv.aero._reference import wake_segments
-    from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
+    from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_near_row
+    from gustenv.aero.wake import Wake
 
     rng = np.random.default_rng(4)
     wakes = []
@@ -118,24 +120,25 @@ def test_grid_kernel_matches_segments_and_reference():
         w.gamma = rng.standard_normal((k, n))
         wakes.append(w)
     targets = rng.uniform(-1, 6, (40, 3))
-    grid = velocity_from_grids(targets, wake_grids(wakes), 1e-6)
+    lab = np.zeros(40, dtype=np.int64)
+    grid = far_wake_velocity(targets, lab, pack_near_row(wakes), core=1e-6)
+    far_wake_velocity(targets, lab, pack_far_wake(wakes), core=1e-6, out=grid)
     seg = velocity_from_segments(targets, *wake_segments(wakes), 1e-6)
     ref = sum(ring_velocity_reference(targets, _rings(w.vertices), w.gamma.reshape(-1), 1e-6)
               for w in wakes)
     np.testing.assert_allclose(grid, seg, rtol=1e-11, atol=1e-12)
     np.testing.assert_allclose(grid, ref, rtol=1e-11, atol=1e-12)
-    parts = (velocity_from_grids(targets, wake_grids(wakes, "near"), 1e-6)
-             + velocity_from_grids(targets, wake_grids(wakes, "far"), 1e-6))
-    np.testing.assert_allclose(parts, grid, rtol=1e-12, atol=1e-13)
 
 
 def test_smooth_core_vatistas_profile_and_reference():
     """Smooth core r_c = 0.1 m: a segment 2e4 long induces Γ h / (2π sqrt(h⁴ + r_c⁴)) at
     h = 0.05, 0.1, 0.3 m from its middle (Vatistas 1991, n = 2; 1e-8), and the segment and
-    grid kernels equal the NumPy reference with the same core on a random wake (1e-11)."""
+    ring-grid kernels equal the NumPy reference with the same core on a random wake
+    (1e-11)."""
     from gustenv.aero.circulation import velocity_from_segments
     from gustenv.aero._reference import wake_segments
-    from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids
+    from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_near_row
+    from gustenv.aero.wake import Wake
 
     rc = 0.1
     h = np.array([0.05, 0.1, 0.3])
@@ -150,7 +153,9 @@ def test_smooth_core_vatistas_profile_and_reference():
     w.gamma = rng.standard_normal((4, 3))
     targets = rng.uniform(-1, 5, (30, 3))
     ref = ring_velocity_reference(targets, _rings(w.vertices), w.gamma.reshape(-1), 1e-6, rc)
-    np.testing.assert_allclose(velocity_from_grids(targets, wake_grids([w]), 1e-6, rc=rc), ref,
-                               rtol=1e-11, atol=1e-12)
+    lab = np.zeros(30, dtype=np.int64)
+    grid = far_wake_velocity(targets, lab, pack_near_row([w]), core=1e-6, rc=rc)
+    far_wake_velocity(targets, lab, pack_far_wake([w]), core=1e-6, rc=rc, out=grid)
+    np.testing.assert_allclose(grid, ref, rtol=1e-11, atol=1e-12)
     np.testing.assert_allclose(velocity_from_segments(targets, *wake_segments([w]), 1e-6, rc=rc),
                                ref, rtol=1e-11, atol=1e-12)
