@@ -45,10 +45,6 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _norm(a: np.ndarray) -> np.ndarray:
-    return np.sqrt(np.einsum("...i,...i->...", a, a))
-
-
 @lru_cache(maxsize=64)
 def grid_segments(m: int, n: int):
     """Unique segments of an m × n grid of vortex rings.
