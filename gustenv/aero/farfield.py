@@ -1,6 +1,8 @@
-"""The far wake's induced velocity: a row hierarchy by distance, in double or single precision.
+"""Induced velocity of packed ring grids: a row hierarchy by distance, in double or single.
 
-The far wake (every wake's vertex rows ≥ 1, fixed in G during a time step) acts on the
+One packed ring-grid type (:class:`FarWake`) and one evaluator (:func:`far_wake_velocity`)
+serve every grid of a solve. The far wake (every wake's vertex rows ≥ 1, fixed in G during a
+time step) acts on the
 collocation and force points of the lattice once per step, N_target × N_wake-segment pairs:
 the costliest part of a UVLM step. Two economies, both optional:
 
@@ -13,11 +15,6 @@ expansion), so θ bounds it like the opening angle of a Barnes–Hut tree code. 
 f is chosen per target block and per wake, doubling up to :data:`MAX_MERGE` as the rows
 recede: near rows stay exact, distant ones are merged 2, 4, 8 at a time. θ = 0 evaluates
 every row (the exact far wake).
-
-Why not reuse the wake's influence from the previous step? Between steps every old row keeps
-its circulation and only convects, but relative to the aircraft it moves by one row (U Δt,
-0.25 m on the HALE) and the targets deform with the beam, so the per-row influence changes by
-O(U Δt / d) each step; a row hierarchy gets the same saving without a drift to control.
 
 *Single precision* (``precision="single"``). The target − vertex differences are formed in
 double and rounded to float32 (so they carry float32's relative precision of the distance,
