@@ -5,12 +5,12 @@ Targets: Kaimal 32 x 32 x 3, 250 s at 0.25 s, coherence on u <= 0.5 s (TurbSim 8
 coherence on all three <= 1 s (TurbSim 32 s); >= 2 million trilinear lookups per second from
 a 4D field (SHARPy's reader ~2,000).
 
-``python benchmarks/bench_wind.py mann`` (issue 18; about 10 minutes, Mann.rs' large box alone
-takes 2.5 min): Mann boxes 4096 x 32 x 32 <= 2 s and 8192 x 64 x 64 <= 30 s on one core within
-4 GB, stencil included, >= 10x Mann.rs single-threaded (``parallel=False``) on the same boxes
-(L = 5.6 m, Gamma = 3.9, 1 m spacing, aperiodic y and z: Mann.rs' default). Ours: median of
-3 runs, the process's peak memory; Mann.rs: one run (stencil + one box). On a loaded machine
-compare the CPU seconds.
+``python benchmarks/bench_wind.py mann`` (issue 18; about 10 CPU-minutes, Mann.rs' large box
+takes 2.5 min a run): Mann boxes 4096 x 32 x 32 <= 2 s and 8192 x 64 x 64 <= 30 s on one core
+within 4 GB, stencil included, >= 10x Mann.rs single-threaded (``parallel=False``) on the same boxes
+(L = 5.6 m, Gamma = 3.9, 1 m spacing, aperiodic y and z: Mann.rs' default). Medians of 3
+runs each, ours and Mann.rs (stencil + one box) alternating so both see the same load; the
+process's peak memory. On a loaded machine compare the CPU seconds.
 """
 
 from __future__ import annotations
@@ -77,6 +77,7 @@ def _mann_box(shape, seed=1):
 
 
 def _mannrs_box(shape):
+    """Mann.rs single-threaded, stencil + one box: ``(wall, cpu)``, ``(stencil wall, cpu)``."""
     import mannrs
 
     nx, ny, nz = shape
@@ -89,33 +90,54 @@ def _mannrs_box(shape):
     return (t2 - t0, c2 - c0), (t1 - t0, c1 - c0)
 
 
-def main_mann():
-    import resource
+def _timed(fn):
+    w0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - w0, time.process_time() - c0
 
+
+def main_mann(repeat: int = 3):
+    """Ours and Mann.rs alternately, ``repeat`` runs each per box, so both see the same load."""
+    import os
+    import resource
+    import statistics
+
+    try:
+        import mannrs  # noqa: F401
+    except ImportError:
+        mannrs = None
     rows = []
     _mann_box((512, 16, 16))                    # numba compile / cache load
-    for shape, warmup in zip(MANN_BOXES, (1, 0)):
-        wall, cpu = median_time(lambda: _mann_box(shape), repeat=3, warmup=warmup)
-        # process peak so far (the largest box yet), Python + numba + scipy included
-        mem = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
+    for shape in MANN_BOXES:
         label = " x ".join(map(str, shape))
-        rows.append([f"Mann {label}, gustenv (stencil + box)", f"{wall:.2f} s",
-                     f"{cpu:.2f} CPU-s, process peak {mem:.2f} GB"])
-        print(" | ".join(rows[-1]), flush=True)
-    for shape, ours in zip(MANN_BOXES, rows[:]):
-        label = " x ".join(map(str, shape))
-        cpu = float(ours[2].split()[0])
-        try:
-            (w_all, c_all), (w_st, c_st) = _mannrs_box(shape)
-        except ImportError:
+        _mann_box(shape)                        # warm-up (first touch of the allocator)
+        ours, theirs, stencil, loads = [], [], [], [os.getloadavg()[0]]
+        for i in range(repeat):
+            ours.append(_timed(lambda: _mann_box(shape)))
+            if i == 0:      # process peak before Mann.rs runs this box: ours (and smaller boxes)
+                mem = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6
+            if mannrs is not None:
+                total, st = _mannrs_box(shape)
+                theirs.append(total)
+                stencil.append(st[1])
+            loads.append(os.getloadavg()[0])
+            print(f"{label}: ours {ours[-1][1]:.2f} CPU-s"
+                  + (f", Mann.rs {theirs[-1][1]:.1f} CPU-s" if theirs else "")
+                  + f", load {loads[-1]:.1f}", flush=True)
+        w, c = (statistics.median(v) for v in zip(*ours))
+        load = f"load {min(loads):.1f}-{max(loads):.1f}"
+        rows.append([f"Mann {label}, gustenv (stencil + box)", f"{w:.2f} s",
+                     f"{c:.2f} CPU-s, process peak {mem:.2f} GB; {load}"])
+        if not theirs:
             rows.append([f"Mann {label}, Mann.rs parallel=False", "not installed", ""])
             continue
-        rows.append([f"Mann {label}, Mann.rs parallel=False (stencil + box), one run",
-                     f"{w_all:.1f} s", f"{c_all:.1f} CPU-s (stencil {c_st:.1f}); "
-                     f"{c_all / cpu:.1f}x our CPU time"])
-        print(" | ".join(rows[-1]), flush=True)
-    load = ", ".join(f"{v:.1f}" for v in __import__("os").getloadavg())
-    print(f"Machine: {machine()} (one thread); load average at the end {load}\n")
+        tw, tc = (statistics.median(v) for v in zip(*theirs))
+        rows.append([f"Mann {label}, Mann.rs parallel=False (stencil + box)", f"{tw:.1f} s",
+                     f"{tc:.1f} CPU-s (stencil {statistics.median(stencil):.1f}); "
+                     f"{tc / c:.1f}x our CPU time"])
+    load = ", ".join(f"{v:.1f}" for v in os.getloadavg())
+    print(f"Machine: {machine()} (one thread); medians of {repeat} alternating runs; load "
+          f"average at the end {load}\n")
     print(table(rows, ["case", "median wall", "other"]))
 
 

@@ -26,7 +26,7 @@ import logging
 import numpy as np
 import scipy.fft
 
-from gustenv.wind._mann_kernels import fill_slab
+from gustenv.wind._mann_kernels import fill_block
 from gustenv.wind.cases import TurbulenceCase, get_case, log_profile
 from gustenv.wind.field import GridField
 from gustenv.wind.mann_model import MannParameters, iec_mann_parameters, lifetime_table
@@ -41,6 +41,7 @@ MIN_LENGTH_X = 8.0
 _RADIUS = 6.0      # sub-grid correction for |k| < _RADIUS * max(dk2, dk3)
 _GAUSS = 4         # Gauss-Legendre points per direction in a corrected (sub-)cell
 _MAX_TILES = 8     # sub-cells per direction of the cells on the k1 axis
+_BLOCK_CELLS = 1 << 20   # (k1, k2, k3) cells per block of the spectrum (8 MB per component)
 
 
 def _check_grid(shape, spacing):
@@ -66,17 +67,42 @@ def _wavenumbers(n: int, d: float):
     return k, 2.0 * np.pi / (n * d)
 
 
-def _inverse_fft(spec, shape, n_x: int):
-    """Real box (nz, ny, nx) float32 from its spectrum (kz, ky, n_x // 2 + 1) of a periodic
-    domain ``n_x`` long in x, ``norm="forward"``
-    (no 1/N: ``u = sum_k c_k exp(i k x)``). Axes are transformed one at a time and cropped to
-    the box as soon as they are done, so a doubled (non-periodic) axis costs only its own
+def complex_white_noise(rng: np.random.Generator, out, work=None):
+    """Fill ``out`` float32 (2, ...) with complex white noise: ``out[0]`` the real, ``out[1]``
+    the imaginary parts, all independent standard normal.
+
+    Box & Muller (1958) on float32 uniforms, ``r exp(i theta)`` with ``r = sqrt(-2 ln(1 - u1))``
+    and ``theta = 2 pi u2``, is exactly a standard complex normal pair (up to the 2^-24
+    resolution of the uniforms: ``r`` <= 5.77); as numpy ufuncs it costs 0.55 of
+    ``Generator.standard_normal`` (benchmarks/README.md, Mann boxes). ``work``: a float32
+    scratch array of ``out``'s shape.
+    """
+    if out.dtype != np.float32 or out.shape[0] != 2 or not out.flags.c_contiguous:
+        raise ValueError(f"out must be C-contiguous float32 with a leading axis of 2; got "
+                         f"{out.dtype}, shape {out.shape}")
+    u = np.empty_like(out) if work is None else work
+    rng.random(dtype=np.float32, out=u)
+    r, theta = u
+    np.subtract(np.float32(1.0), r, out=r)
+    np.log(r, out=r)
+    r *= np.float32(-2.0)
+    np.sqrt(r, out=r)
+    theta *= np.float32(2.0 * np.pi)
+    np.cos(theta, out=out[0])
+    np.sin(theta, out=out[1])
+    out[0] *= r
+    out[1] *= r
+    return out
+
+
+def _inverse_fft_yz(block, nz: int, ny: int):
+    """Inverse FFT along k3 and k2 of one component's block (kz, ky, w), in place, cropped to
+    the box's (nz, ny) (``norm="forward"``: no 1/N, ``u = sum_k c_k exp(i k x)``). Each axis
+    is cropped as soon as it is done, so a doubled (non-periodic) axis costs only its own
     transform."""
-    nx, ny, nz = shape
-    a = scipy.fft.ifft(spec, axis=0, norm="forward", overwrite_x=True, workers=1)[:nz]
-    a = scipy.fft.ifft(a, axis=1, norm="forward", overwrite_x=True, workers=1)[:, :ny]
-    a = scipy.fft.irfft(a, n=n_x, axis=2, norm="forward", overwrite_x=True, workers=1)
-    return np.ascontiguousarray(a[:, :, :nx])
+    b = scipy.fft.ifft(block, axis=0, norm="forward", overwrite_x=True, workers=1)[:nz]
+    b = scipy.fft.ifft(b, axis=1, norm="forward", overwrite_x=True, workers=1)
+    return b[:, :ny]
 
 
 def synthesise_box(params: MannParameters, shape, spacing, periodic, rng: np.random.Generator,
@@ -87,29 +113,43 @@ def synthesise_box(params: MannParameters, shape, spacing, periodic, rng: np.ran
     ``periodic`` (3 booleans, x, y, z): a non-periodic axis is synthesised on twice its
     length and cropped. ``stats`` gets ``spectra`` (k1 [rad/m] and the box's expected
     two-sided F_uu, F_vv, F_ww, F_uw per unit alpha eps^(2/3)).
+
+    The spectrum is filled in blocks of k1 columns (all k2, k3), each transformed along z
+    and y and cropped at once, so only the box-sized (nz, ny, nkx) half-transformed
+    spectrum is ever held, never the doubled domain's.
     """
-    n = [s if p else 2 * s for s, p in zip(shape, periodic)]
-    kx_n, ky_n, kz_n = n
+    nx, ny, nz = shape
+    kx_n, ky_n, kz_n = (s if p else 2 * s for s, p in zip(shape, periodic))
     _, dk1 = _wavenumbers(kx_n, spacing[0])
     ky, dk2 = _wavenumbers(ky_n, spacing[1])
     kz, dk3 = _wavenumbers(kz_n, spacing[2])
     nkx = kx_n // 2 + 1
-    nfill = kx_n // 2 if kx_n % 2 == 0 else nkx
+    nfill = kx_n // 2 if kx_n % 2 == 0 else nkx       # the Nyquist column stays zero
     table = lifetime_table()
     nodes, weights = np.polynomial.legendre.leggauss(_GAUSS)
     radius = _RADIUS * max(dk2, dk3)
-    spec = np.zeros((3, kz_n, ky_n, nkx), dtype=np.complex64)
+    width = max(1, min(nfill, _BLOCK_CELLS // (kz_n * ky_n)))
+    block_buf = np.empty(3 * kz_n * ky_n * width, dtype=np.complex64)
+    noise_buf = np.empty(6 * kz_n * ky_n * width, dtype=np.float32)
+    uniform_buf = np.empty(6 * kz_n * ky_n * width, dtype=np.float32)
+    half = [np.zeros((nz, ny, nkx), dtype=np.complex64) for _ in range(3)]
     cov = np.zeros((nfill, 3, 3))
-    for iz in range(kz_n):
-        if np.isnan(kz[iz]):
-            continue
-        noise = rng.standard_normal((ky_n, nfill, 6), dtype=np.float32)
-        fill_slab(spec, iz, kz[iz], ky, dk1, params.L, params.gamma, *table, noise, radius,
-                  nodes, weights, _MAX_TILES, dk2, dk3, cov)
+    for j0 in range(0, nfill, width):
+        w = min(width, nfill - j0)
+        block = block_buf[:3 * kz_n * ky_n * w].reshape(3, kz_n, ky_n, w)
+        size = 6 * kz_n * ky_n * w
+        noise = noise_buf[:size].reshape(2, kz_n, ky_n, w, 3)
+        complex_white_noise(rng, noise, uniform_buf[:size].reshape(noise.shape))
+        fill_block(block, j0, kz, ky, dk1, params.L, params.gamma, *table, noise, radius,
+                   nodes, weights, _MAX_TILES, dk2, dk3, cov)
+        for c in range(3):
+            half[c][:, :, j0:j0 + w] = _inverse_fft_yz(block[c], nz, ny)
+    del block_buf, noise_buf, uniform_buf
     out = []
     for c in range(3):
-        out.append(_inverse_fft(spec[c], shape, kx_n))
-    del spec
+        a = scipy.fft.irfft(half[c], n=kx_n, axis=2, norm="forward", workers=1)
+        half[c] = None
+        out.append(a if kx_n == nx else np.ascontiguousarray(a[:, :, :nx]))
     if stats is not None:
         k1 = np.arange(nfill) * dk1
         f = cov[1:] / (2.0 * dk1)
