@@ -5,12 +5,15 @@ Targets: Kaimal 32 x 32 x 3, 250 s at 0.25 s, coherence on u <= 0.5 s (TurbSim 8
 coherence on all three <= 1 s (TurbSim 32 s); >= 2 million trilinear lookups per second from
 a 4D field (SHARPy's reader ~2,000).
 
-``python benchmarks/bench_wind.py mann`` (issue 18; about 10 CPU-minutes, Mann.rs' large box
-takes 2.5 min a run): Mann boxes 4096 x 32 x 32 <= 2 s and 8192 x 64 x 64 <= 30 s on one core
-within 4 GB, stencil included, >= 10x Mann.rs single-threaded (``parallel=False``) on the same boxes
-(L = 5.6 m, Gamma = 3.9, 1 m spacing, aperiodic y and z: Mann.rs' default). Medians of 3
-runs each, ours and Mann.rs (stencil + one box) alternating so both see the same load; the
-process's peak memory. On a loaded machine compare the CPU seconds.
+``python benchmarks/bench_wind.py mann [8192x64x64 4096x32x32] [--repeat 3]`` (issue 18; about
+10 CPU-minutes, Mann.rs' large box takes 2.5 min a run): Mann boxes 4096 x 32 x 32 <= 2 s and
+8192 x 64 x 64 <= 30 s on one core within 4 GB, stencil included, >= 10x Mann.rs
+single-threaded (``parallel=False``) on the same boxes (L = 5.6 m, Gamma = 3.9, 1 m spacing,
+aperiodic y and z: Mann.rs' default). Medians of 3 runs each, ours and Mann.rs (stencil + one
+box) alternating so both see the same load, each run printed as it ends; the process's peak
+memory after our first run of a box (so a box run after a larger one reports the larger's).
+On a loaded machine compare the CPU seconds. ``python benchmarks/bench_wind.py noise``: the
+boxes' Box-Muller white noise against numpy's ``standard_normal`` (seconds).
 """
 
 from __future__ import annotations
@@ -96,8 +99,9 @@ def _timed(fn):
     return time.perf_counter() - w0, time.process_time() - c0
 
 
-def main_mann(repeat: int = 3):
-    """Ours and Mann.rs alternately, ``repeat`` runs each per box, so both see the same load."""
+def main_mann(repeat: int = 3, boxes=MANN_BOXES):
+    """Ours and Mann.rs alternately, ``repeat`` runs each per box, so both see the same load;
+    each run is printed as it ends."""
     import os
     import resource
     import statistics
@@ -108,7 +112,7 @@ def main_mann(repeat: int = 3):
         mannrs = None
     rows = []
     _mann_box((512, 16, 16))                    # numba compile / cache load
-    for shape in MANN_BOXES:
+    for shape in boxes:
         label = " x ".join(map(str, shape))
         _mann_box(shape)                        # warm-up (first touch of the allocator)
         ours, theirs, stencil, loads = [], [], [], [os.getloadavg()[0]]
@@ -141,5 +145,47 @@ def main_mann(repeat: int = 3):
     print(table(rows, ["case", "median wall", "other"]))
 
 
+def main_noise(repeat: int = 6):
+    """ns per float32 standard normal: the Mann boxes' Box-Muller noise against
+    ``Generator.standard_normal``, one box block (2^20 cells x 3 complex numbers), alternating."""
+    import statistics
+
+    from gustenv.wind.mann import _BLOCK_CELLS, _complex_white_noise
+
+    rng = np.random.default_rng(1)
+    out = np.empty((2, 3 * _BLOCK_CELLS), dtype=np.float32)
+    work = np.empty_like(out)
+    ways = {"Box-Muller (gustenv.wind.mann)": lambda: _complex_white_noise(rng, out, work),
+            "Generator.standard_normal(dtype=float32, out=)":
+                lambda: rng.standard_normal(dtype=np.float32, out=out)}
+    times = {k: [] for k in ways}
+    for _ in range(repeat):
+        for k, fn in ways.items():
+            times[k].append(_timed(fn)[1] / out.size * 1e9)
+    load = ", ".join(f"{v:.1f}" for v in __import__("os").getloadavg())
+    print(f"Machine: {machine()} (one thread); medians of {repeat} alternating runs; load "
+          f"average at the end {load}\n")
+    print(table([[k, f"{statistics.median(v):.2f} CPU-ns per number"] for k, v in times.items()],
+                ["standard normal float32", "median"]))
+
+
+def _parse_mann_args(argv):
+    import argparse
+
+    ap = argparse.ArgumentParser(prog="bench_wind.py mann")
+    ap.add_argument("boxes", nargs="*", default=["x".join(map(str, b)) for b in MANN_BOXES],
+                    help="boxes NXxNYxNZ, in the order to run (default: both)")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each, alternating")
+    args = ap.parse_args(argv)
+    boxes = tuple(tuple(int(v) for v in b.split("x")) for b in args.boxes)
+    return boxes, args.repeat
+
+
 if __name__ == "__main__":
-    main_mann() if sys.argv[1:] == ["mann"] else main()
+    if sys.argv[1:] == ["noise"]:
+        main_noise()
+    elif sys.argv[1:2] == ["mann"]:
+        boxes, repeat = _parse_mann_args(sys.argv[2:])
+        main_mann(repeat, boxes)
+    else:
+        main()

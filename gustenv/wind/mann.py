@@ -67,15 +67,15 @@ def _wavenumbers(n: int, d: float):
     return k, 2.0 * np.pi / (n * d)
 
 
-def complex_white_noise(rng: np.random.Generator, out, work=None):
+def _complex_white_noise(rng: np.random.Generator, out, work=None):
     """Fill ``out`` float32 (2, ...) with complex white noise: ``out[0]`` the real, ``out[1]``
     the imaginary parts, all independent standard normal.
 
     Box & Muller (1958) on float32 uniforms, ``r exp(i theta)`` with ``r = sqrt(-2 ln(1 - u1))``
     and ``theta = 2 pi u2``, is exactly a standard complex normal pair (up to the 2^-24
-    resolution of the uniforms: ``r`` <= 5.77); as numpy ufuncs it costs 0.55 of
-    ``Generator.standard_normal`` (benchmarks/README.md, Mann boxes). ``work``: a float32
-    scratch array of ``out``'s shape.
+    resolution of the uniforms: ``r`` <= 5.77); as numpy ufuncs it costs 0.55-0.75 of
+    ``Generator.standard_normal`` (``python benchmarks/bench_wind.py noise``). ``work``: a
+    float32 scratch array of ``out``'s shape.
     """
     if out.dtype != np.float32 or out.shape[0] != 2 or not out.flags.c_contiguous:
         raise ValueError(f"out must be C-contiguous float32 with a leading axis of 2; got "
@@ -139,7 +139,7 @@ def synthesise_box(params: MannParameters, shape, spacing, periodic, rng: np.ran
         block = block_buf[:3 * kz_n * ky_n * w].reshape(3, kz_n, ky_n, w)
         size = 6 * kz_n * ky_n * w
         noise = noise_buf[:size].reshape(2, kz_n, ky_n, w, 3)
-        complex_white_noise(rng, noise, uniform_buf[:size].reshape(noise.shape))
+        _complex_white_noise(rng, noise, uniform_buf[:size].reshape(noise.shape))
         fill_block(block, j0, kz, ky, dk1, params.L, params.gamma, *table, noise, radius,
                    nodes, weights, _MAX_TILES, dk2, dk3, cov)
         for c in range(3):

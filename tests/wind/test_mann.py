@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from gustenv.wind import CASES, GridField, open_field
-from gustenv.wind.mann import MIN_LENGTH_X, mann
+from gustenv.wind.mann import MIN_LENGTH_X, _complex_white_noise, mann
 from gustenv.wind.mann_model import (MannParameters, iec_mann_parameters, isotropic_variance,
                                       mann_coherence, mann_spectra, mann_tensor,
                                       mann_variances)
@@ -204,11 +204,11 @@ def test_realised_sigma_matches_case():
 
 
 @pytest.mark.parametrize("kwargs, match", [
-    (dict(L=0.0), "L must be finite and > 0"),
-    (dict(L=-2.0), "L must be finite and > 0"),
-    (dict(gamma=-0.1), "gamma must be finite and >= 0"),
-    (dict(alpha_eps=0.0), "alpha_eps"),
-    (dict(shape=(64, 8, 8)), f"at least {MIN_LENGTH_X:g} L"),
+    (dict(L=0.0), "L must be finite and > 0 m; got 0.0"),
+    (dict(L=-2.0), "L must be finite and > 0 m; got -2.0"),
+    (dict(gamma=-0.1), "gamma must be finite and >= 0; got -0.1"),
+    (dict(alpha_eps=0.0), "alpha_eps .* > 0 .*got 0.0"),
+    (dict(shape=(64, 8, 8)), rf"32 m long in x .* at least {MIN_LENGTH_X:g} L = 44.8 m"),
     (dict(shape=(256, 2, 8)), "ny must be an integer >= 4"),
     (dict(spacing=(1.0, 0.0, 1.0)), "dy must be finite and > 0"),
     (dict(z_bottom=-1.0), "above z0"),
@@ -254,3 +254,24 @@ def test_box_statistics_match_mannrs_boxes():
                 e[0, 2] / np.sqrt(e[0, 0] * e[2, 2]))
     np.testing.assert_allclose(np.mean(ours, axis=0), np.mean(theirs, axis=0), rtol=0.08)
     np.testing.assert_allclose(np.mean(ours, axis=0), expected, rtol=0.03)
+
+
+def test_complex_white_noise_is_standard_normal():
+    """The Box-Muller noise of the boxes: 2 x 300,000 float32 numbers with mean 0, variance 1
+    and kurtosis 3 of the standard normal (to 5 standard errors: sqrt(1/N), sqrt(2/N),
+    sqrt(24/N)), real and imaginary parts uncorrelated, and the Kolmogorov-Smirnov distance
+    to the normal CDF below its 1 % critical value 1.63 / sqrt(N) (Box & Muller 1958: the
+    transform is exact)."""
+    from scipy import stats
+
+    out = np.empty((2, 300_000), dtype=np.float32)
+    _complex_white_noise(np.random.default_rng(3), out)
+    x = out.astype(float)
+    n = x.size
+    assert abs(x.mean()) < 5 * np.sqrt(1 / n)
+    assert abs(x.var() - 1.0) < 5 * np.sqrt(2 / n)
+    assert abs(stats.kurtosis(x.ravel(), fisher=False) - 3.0) < 5 * np.sqrt(24 / n)
+    assert abs(np.corrcoef(x[0], x[1])[0, 1]) < 5 / np.sqrt(x.shape[1])
+    assert stats.kstest(x.ravel(), "norm").statistic < 1.63 / np.sqrt(n)
+    with pytest.raises(ValueError, match="float32 with a leading axis of 2; got float64"):
+        _complex_white_noise(np.random.default_rng(0), np.empty((2, 10)))
