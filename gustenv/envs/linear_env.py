@@ -24,13 +24,17 @@ import math
 import gymnasium as gym
 import numpy as np
 
-from gustenv.envs.hale_env import HALEEnv, _wrap
+from gustenv.envs import linear_env_kernels as K
+from gustenv.envs.hale_env import HALEEnv
 from gustenv.errors import FieldBoundsError
-from gustenv.linear import linearise
-from gustenv.linear._kernels import advance
+from gustenv.linear import linearise, modal_form
 from gustenv.linear.channels import GUST_INPUTS, flight_axes
+from gustenv.wind import GridField, UniformWind
 
 __all__ = ["LinearHALEEnv"]
+
+#: The observation groups in the kernels' full layout, in order.
+_GROUPS = ("loads", "flight", "actuators", "tips", "preview")
 
 
 class LinearHALEEnv(HALEEnv):
@@ -65,13 +69,15 @@ class LinearHALEEnv(HALEEnv):
         missing = [c for c in self.channels if c not in lin.input_index]
         if missing:
             raise ValueError(f"the linear model lacks the input(s) {missing}")
-        self._A, self._B, self._C = lin.A, lin.B, lin.C
-        self._u_rows = np.array([lin.input_index[c] for c in self.channels])
-        self._g_rows = np.array([lin.input_index[g] for g in lin.gusts])
-        self._g_axes = np.array([GUST_INPUTS.index(g) for g in lin.gusts])
+        # modal coordinates: an O(n) time step (the env's state self.x is z = T^-1 x)
+        self._A, self._B, self._C, _ = modal_form(lin.A, lin.B, lin.C)
         out = lin.output_index
+        self._u_rows = np.array([lin.input_index[c] for c in self.channels])
+        self._g_rows = np.array([lin.input_index[g] for g in lin.gusts], dtype=np.int64)
+        self._g_axes = np.array([GUST_INPUTS.index(g) for g in lin.gusts], dtype=np.int64)
         self._loads_rows = np.array([out[k] for k in ("torsion_right", "oop_right", "ip_right",
                                                       "torsion_left", "oop_left", "ip_left")])
+        self._iy = np.array([out[k] for k in K.Y_NAMES])
         self._i = {k: out[k] for k in ("altitude", "vertical_speed", "pitch", "roll", "heading",
                                        "airspeed", "alpha", "sideslip", "p", "q", "r",
                                        "tip_z_right", "tip_z_left", "along_track",
@@ -80,8 +86,20 @@ class LinearHALEEnv(HALEEnv):
         self._authorities = np.array([self.authority[c] for c in self.channels])
         self._load_scale2 = np.tile(self.load_scale, 2)
         self._limits2 = np.tile(self.structural_limits, 2)
-        self._rate_rows = np.array([out[k] for k in ("p", "q", "r")])
         self._rates = np.array([self.rate[c] * self.dt for c in self.channels])
+        self._weights = np.array([self.reward_weights[k] for k in
+                                  ("oop", "torsion", "altitude", "attitude", "effort", "alive")],
+                                 dtype=float)
+        npv = len(self.preview_distances) if "preview" in self.observation_groups else 0
+        self._distances = np.array(self.preview_distances[:npv], dtype=float)
+        sizes = {"loads": 6, "flight": 10, "actuators": len(self.channels), "tips": 2,
+                 "preview": 3 * npv}
+        first = np.cumsum([0] + [sizes[g] for g in _GROUPS])
+        self._sel = np.concatenate([np.arange(first[k], first[k + 1]) for k, g in
+                                    enumerate(_GROUPS) if g in self.observation_groups])
+        self._preview_slice = slice(first[4], first[5])
+        self._phys = np.zeros(first[-1])
+        self._bounds64 = self._bounds.astype(float)
         st = self.trim.state
         self._rel_nodes = st.pos - st.pos[self.model.reference_node]
         self.x = None
@@ -108,82 +126,89 @@ class LinearHALEEnv(HALEEnv):
         self._pos0, self._w0 = pos0, w0
         self._ground = w0 + self.airspeed * self._axes[0]
         self._lead = self.linear.info["lead_distance"] * self._axes[0]
-        self._gust_axes = self._axes[self._g_axes]
+        self._gust_axes = np.ascontiguousarray(self._axes[self._g_axes])
         self.time_limit = self.source.time_limit(wind)
         self.mean_wind = self._mean_wind(wind, x0)
-        self.position = {c: self._centre[c] for c in self.channels}
-        self._pos = self._centres.copy()
-        self.x = np.zeros(self.linear.order)
-        self._x_next = np.zeros(self.linear.order)
+        self._par = np.array([self.dt, self.time_limit, self.altitude, self._low,
+                              self.max_pitch, self.max_roll, *self.airspeed_limits,
+                              self.max_angular_rate, self.max_altitude_error, self.trim.alpha,
+                              self.airspeed, self._gain, self.heading0])
+        self._wind_arrays(wind)
+        self._act = self._centres.copy()
+        n, m = self.linear.order, self._B.shape[1]
+        self.x, self._xn, self._u = np.zeros(n), np.zeros(n), np.zeros(m)
         self.y = np.zeros(len(self.linear.outputs))
-        self.t = 0.0
+        self._clock = np.zeros(1)
+        self._lead_point = (pos0 + self._lead).reshape(1, 3)     # lead point at t = 0
+        self._points = np.zeros((len(self._distances), 3))
+        self._codes = np.zeros(6, dtype=np.int64)
+        self._root = np.zeros((2, 3))
+        self._obs = np.zeros(len(self._sel), np.float32)
+        self._clipped = np.zeros(len(self._sel), dtype=np.bool_)
+        self._terms = np.zeros(7)
         self.steps = 0
         self._done = False
         self.sim = _LinearView(self)
-        obs, _ = self._observe_linear()
+        self._finish(np.zeros(len(self.channels)), np.zeros(3), reset=True)
         info = {"t": 0.0, "turbulence_seed": self.wind_seed, "offset_y": self.offset_y,
                 "root_loads": self._root_loads()}
-        return obs, info
+        return self._obs.copy(), info
 
     def step(self, action):
         if self._done or self.x is None:
             raise RuntimeError("the episode has ended (or never started): call reset()")
         a = self._checked_action(action)
-        command = self._centres + a * self._authorities
-        sq = np.zeros(3)
-        done_sub, term, trunc = 0, "", ""
-        u = np.zeros(self._B.shape[1])
-        for _ in range(self.n_sub):
-            if self.t + self.dt > self.time_limit + 1e-9 * max(1.0, self.time_limit):
-                trunc = "wind_record_end"
-                break
-            move = np.clip((command - self._pos) * self._gain, -self._rates, self._rates)
-            self._pos = self._pos + move
-            try:
-                g = self._gust()
-            except FieldBoundsError:
-                trunc = "left_wind_field"
-                break
-            u[self._u_rows] = self._pos - self._centres
-            u[self._g_rows] = g
-            advance(self._A, self._B, self._C, self.x, u, self._x_next, self.y)
-            self.x, self._x_next = self._x_next, self.x
-            self.t += self.dt
-            d = self.y[self._loads_rows] / self._load_scale2
-            sq += 0.5 * (d[:3] ** 2 + d[3:] ** 2)
-            done_sub += 1
-            term = self._limits_linear()
-            if term:
-                break
-        for k, c in enumerate(self.channels):
-            self.position[c] = float(self._pos[k])
         self.steps += 1
-        if not term and not trunc:
-            if self.steps >= self.max_steps:
-                trunc = "duration"
-            elif self.t + self.dt > self.time_limit + 1e-9 * max(1.0, self.time_limit):
-                trunc = "wind_record_end"
-        try:
-            obs, clipped = self._observe_linear()
-        except FieldBoundsError:
-            trunc = trunc or "left_wind_field"
-            obs, clipped = self._observe_linear(preview=False)
-        if clipped and not term:
-            term = "observation_bounds"
-        if done_sub:
-            mean_sq = sq / done_sub
+        codes = self._codes
+        if self._kind != K.WIND_GIVEN:
+            K.agent_step(self.n_sub, self._A, self._B, self._C, self.x, self._xn, self.y,
+                         self._u, self._u_rows, self._g_rows, self._act, a,
+                         self._authorities, self._centres, self._rates, self._par, self._clock, self._pos0,
+                         self._ground, self._axes, self._lead, self._gust_axes, self._w0,
+                         self._kind, *self._grid, self._loads_rows, self._load_scale2,
+                         self._limits2, self._iy, self._distances, self.mean_wind, self._sel,
+                         self._scales, self._bounds64, self._weights,
+                         self.max_steps - self.steps, codes, self._phys, self._points,
+                         self._obs, self._clipped, self._terms, self._lead_point,
+                         self._trim_loads, self._root)
         else:
-            d = self.y[self._loads_rows] / self._load_scale2
-            mean_sq = 0.5 * (d[:3] ** 2 + d[3:] ** 2)
-        terms = self._reward_terms(mean_sq, self._flight(), a, bool(term))
-        reward = float(sum(terms.values()))
+            codes[:] = 0
+            sq = np.zeros(3)
+            for _ in range(self.n_sub):
+                if K.record_ends(self._par, self._clock[0]):
+                    codes[1] = 2
+                    break
+                try:
+                    g = self.wind.velocity(self._lead_point, self._clock[0])[0] - self._w0
+                except FieldBoundsError:
+                    codes[1], codes[4] = 3, 1
+                    break
+                self._substeps(1, a, g, sq)
+                if codes[0] or codes[1]:
+                    break
+            self._finish(a, sq)
+        term = K.TERMINATIONS[codes[0] - 1] if codes[0] else ""
+        trunc = K.TRUNCATIONS[codes[1] - 1] if codes[1] else ""
         self._done = bool(term or trunc)
-        info = {**terms, "t": float(self.t), "termination_reason": term,
-                "truncation_reason": trunc if not term else "",
+        terms = self._terms.tolist()
+        clipped = tuple(self.observation_entries[k].name
+                        for k in np.flatnonzero(self._clipped)) if codes[5] else ()
+        info = {"reward_oop": terms[0], "reward_torsion": terms[1],
+                "reward_altitude": terms[2], "reward_attitude": terms[3],
+                "reward_effort": terms[4], "reward_alive": terms[5], "t": float(self._clock[0]),
+                "termination_reason": term, "truncation_reason": trunc if not term else "",
                 "turbulence_seed": self.wind_seed, "offset_y": self.offset_y,
-                "root_loads": self._root_loads(), "fsi_iterations": 0,
-                "observation_clipped": tuple(clipped)}
-        return obs, reward, bool(term), bool(trunc) and not term, info
+                "root_loads": self._root.copy(), "fsi_iterations": 0,
+                "observation_clipped": clipped}
+        return self._obs.copy(), terms[6], bool(term), bool(trunc) and not term, info
+
+    def _checked_action(self, action) -> np.ndarray:
+        """:meth:`HALEEnv._checked_action` with a fast accept path for an in-range array of
+        the action space's shape (the rest, and every refusal, goes to it)."""
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+        if a.shape == self.action_space.shape and (np.abs(a) <= 1.0).all():
+            return a
+        return super()._checked_action(action)
 
     def render(self):
         return None
@@ -194,19 +219,78 @@ class LinearHALEEnv(HALEEnv):
         self._done = True
 
     # ------------------------------------------------------------------ pieces
+    @property
+    def t(self) -> float:
+        """Time since reset [s]."""
+        return float(self._clock[0])
+
+    @property
+    def position(self) -> dict:
+        """Actuator positions by channel (absolute: elevator about 0, not trim) [rad]."""
+        return {c: float(v) for c, v in zip(self.channels, self._act)}
+
+    def _wind_arrays(self, wind):
+        """Pick the kernels' wind kind for ``wind`` and the arrays they sample it with."""
+        z3 = np.zeros(3)
+        empty = np.zeros((1, 1, 1), np.float32)
+        grid = (z3, z3, z3, np.ones(3), np.ones(3, dtype=np.int64),
+                np.zeros(3, dtype=np.bool_), empty, empty, empty)
+        if isinstance(wind, UniformWind):
+            self._kind = K.WIND_UNIFORM
+            grid = (np.asarray(wind.value, dtype=float),) + grid[1:]
+        elif isinstance(wind, GridField) and wind.t.size == 1 and wind.method == "linear":
+            self._kind = K.WIND_GRID
+            frozen = np.zeros(3) if wind.frozen_velocity is None else \
+                np.asarray(wind.frozen_velocity, dtype=float)
+            grid = (z3, frozen, wind._origin, wind._spacing, wind._n, wind._periodic,
+                    *wind.snapshot(0))
+        else:
+            self._kind = K.WIND_GIVEN
+        self._grid = grid
+
+    def _substeps(self, n_sub, action, gust, sq):
+        K.substeps(n_sub, self._A, self._B, self._C, self.x, self._xn, self.y, self._u,
+                   self._u_rows, self._g_rows, self._act, action, self._authorities,
+                   self._centres, self._rates,
+                   self._par, self._clock, self._pos0, self._ground, self._axes, self._lead,
+                   self._gust_axes, self._w0, self._kind, gust, *self._grid, self._loads_rows,
+                   self._load_scale2, self._limits2, self._iy, sq, self._codes,
+                   self._lead_point)
+
+    def _finish(self, action, sq, reset: bool = False):
+        """The end-of-step kernel; for ``WIND_GIVEN`` the preview wind is sampled here (at
+        reset a preview outside the field raises :class:`FieldBoundsError`)."""
+        given, status = self._points, -1
+        if self._kind == K.WIND_GIVEN and len(self._distances):
+            K.preview_points(self.y, self._iy, self._pos0, self._ground, self._axes,
+                             self._par, self._clock[0], self._distances, self._points)
+            try:
+                given = self.wind.velocity(self._points, self._clock[0])
+            except FieldBoundsError:
+                if reset:
+                    raise
+                status = 0
+        steps_left = 1 if reset else self.max_steps - self.steps
+        K.finish(self.y, self._iy, self._loads_rows, self._load_scale2, self._act,
+                 self._centres, self._par, self._clock, self._w0, self._pos0, self._ground,
+                 self._axes, self._kind, given, status, *self._grid, self._distances,
+                 self.mean_wind, self._sel, self._scales, self._bounds64, self._weights,
+                 np.asarray(action, dtype=float), sq, steps_left, self._codes, self._phys,
+                 self._points, self._obs, self._clipped, self._terms, self._trim_loads,
+                 self._root)
+        if reset and self._codes[3]:
+            self.wind.velocity(self._points, 0.0)      # raises the field's FieldBoundsError
+        if reset:
+            self._codes[:] = 0
+
     def _reference_position(self) -> np.ndarray:
-        y, i = self.y, self._i
-        p = self._pos0 + self._ground * self.t + y[i["along_track"]] * self._axes[0] \
-            + y[i["cross_track"]] * self._axes[1]
-        p[2] += y[i["altitude"]]
+        p = np.empty(3)
+        K.reference_position(self.y, self._iy, self._pos0, self._ground, self._axes,
+                             self._clock[0], p)
         return p
 
-    def _gust(self) -> np.ndarray:
-        p = self._reference_position() + self._lead
-        return self._gust_axes @ (self.wind.velocity(p.reshape(1, 3), self.t)[0] - self._w0)
-
     def _root_loads(self) -> np.ndarray:
-        return self._trim_loads + self.y[self._loads_rows].reshape(2, 3)
+        return self._root.copy()
 
     def _flight(self) -> dict:
         """The flight-state entries the rewards and limits read (as ``flight_state`` names)."""
@@ -218,62 +302,13 @@ class LinearHALEEnv(HALEEnv):
                 "airspeed": self.airspeed + float(y[i["airspeed"]]),
                 "omega_A": y[[i["p"], i["q"], i["r"]]]}
 
-    def _limits_linear(self) -> str:
-        y, i = self.y, self._i
-        alt = self.altitude + self._w0[2] * self.t + y[i["altitude"]]
-        if alt + self._low <= 0.0:
-            return "ground_strike"
-        if np.any(np.abs(y[self._loads_rows]) > self._limits2):
-            return "structural_limit"
-        if abs(self.trim.alpha + y[i["pitch"]]) > self.max_pitch or \
-                abs(y[i["roll"]]) > self.max_roll:
-            return "attitude_limit"
-        if not self.airspeed_limits[0] <= self.airspeed + y[i["airspeed"]] <= \
-                self.airspeed_limits[1]:
-            return "airspeed_limit"
-        if np.abs(y[self._rate_rows]).max() > self.max_angular_rate:
-            return "angular_rate_limit"
-        if abs(alt - self.altitude) > self.max_altitude_error:
-            return "altitude_limit"
-        return ""
-
     def physical_observation(self, fs=None, preview: bool = True) -> np.ndarray:
-        """The observation before normalisation (SI units, same order), float64."""
-        y, i = self.y, self._i
-        parts = []
-        g = self.observation_groups
-        if "loads" in g:
-            parts.append(y[self._loads_rows])
-        if "flight" in g:
-            vz = self._w0[2] + y[i["vertical_speed"]]
-            alt = self._w0[2] * self.t + y[i["altitude"]]
-            parts.append([alt, vz, self.trim.alpha + y[i["pitch"]], y[i["roll"]],
-                          _wrap(y[i["heading"]]), y[i["airspeed"]],
-                          self.trim.alpha + y[i["alpha"]], y[i["p"]], y[i["q"]], y[i["r"]]])
-        if "actuators" in g:
-            parts.append(self._pos - np.array([self._centre[c] if c in ("elevator", "thrust")
-                                               else 0.0 for c in self.channels]))
-        if "tips" in g:
-            parts.append([y[i["tip_z_right"]], y[i["tip_z_left"]]])
-        if "preview" in g:
-            if preview:
-                h = self.heading0 + y[i["heading"]]
-                ahead = np.array([math.cos(h), math.sin(h), 0.0])
-                pts = self._reference_position()[None, :] + \
-                    np.array(self.preview_distances)[:, None] * ahead
-                parts.append((self.wind.velocity(pts, self.t) - self.mean_wind).ravel())
-            else:
-                parts.append(np.zeros(3 * len(self.preview_distances)))
-        return np.concatenate([np.asarray(p, dtype=float).ravel() for p in parts])
-
-    def _observe_linear(self, preview: bool = True):
-        raw = self.physical_observation(None, preview) / self._scales
-        out = np.abs(raw) > self._bounds
-        clipped = []
-        if out.any():
-            clipped = [self.observation_entries[k].name for k in np.flatnonzero(out)]
-            raw = np.clip(raw, -self._bounds, self._bounds)
-        return raw.astype(np.float32), clipped
+        """The observation before normalisation (SI units, same order), float64, at the
+        current state (``fs`` is not used: the linear env has no flight-state dict)."""
+        phys = self._phys.copy()
+        if not preview:
+            phys[self._preview_slice] = 0.0
+        return phys[self._sel]
 
 
 class _LinearView:

@@ -11,9 +11,10 @@ from gustenv.linear.control import LQGController
 from gustenv.linear.channels import CONTROL_INPUTS, GUST_INPUTS, INPUTS, KINEMATIC, OUTPUTS
 from gustenv.linear.identification import ImpulseGust, MarkovParameters, impulse_responses
 from gustenv.linear.model import LinearModel, Mode
-from gustenv.linear.realisation import Realisation, balanced_truncation, era, order_for_bound
+from gustenv.linear.realisation import (Realisation, balanced_truncation, era, modal_form,
+                                        order_for_bound)
 
 __all__ = ["linearise", "linear_key", "LinearModel", "Mode", "era", "Realisation",
            "order_for_bound", "impulse_responses", "ImpulseGust", "MarkovParameters",
            "INPUTS", "CONTROL_INPUTS", "GUST_INPUTS", "OUTPUTS", "KINEMATIC", "LQGController",
-           "balanced_truncation"]
+           "balanced_truncation", "modal_form"]

@@ -36,7 +36,7 @@ import scipy.linalg as sla
 from gustenv.errors import ModelOrderError, UnstableModelError
 
 __all__ = ["Realisation", "era", "order_for_bound", "lag_set", "balanced_truncation",
-           "check_stable"]
+           "check_stable", "modal_form"]
 
 
 @dataclass(frozen=True)
@@ -231,3 +231,35 @@ def balanced_truncation(A, B, C, *, order: int | None = None, rtol: float = 1e-3
     check_stable(Ar, 1e-9, dt)
     return Realisation(Ar, (Ti @ Bs) / su[None, :], sy[:, None] * (Cs @ T), sig[:rank],
                        float(2.0 * sig[n:rank].sum()))
+
+
+def modal_form(A, B, C, max_condition: float = 1e8):
+    """The same system in real modal coordinates ``z = T^-1 x``: ``T^-1 A T`` is block
+    diagonal (1 x 1 blocks for real eigenvalues, 2 x 2 for complex pairs;
+    :func:`scipy.linalg.cdf2rdf`), so a time step costs O(n) instead of O(n^2).
+
+    Returns ``(bands, Bm, Cm, T)``: ``bands`` (3, n) the diagonal, super- and sub-diagonal of
+    ``T^-1 A T`` (``bands[1, i] = [i, i + 1]``, ``bands[2, i] = [i, i - 1]``; all else is
+    zero), ``Bm = T^-1 B``, ``Cm = C T``.
+
+    Raises
+    ------
+    ValueError
+        The eigenvector matrix's condition number exceeds ``max_condition`` (a nearly
+        defective ``A``: modal coordinates would amplify round-off).
+    """
+    A, B, C = (np.asarray(M, dtype=float) for M in (A, B, C))
+    w, V = sla.eig(A)
+    wr, T = sla.cdf2rdf(w, V)
+    cond = float(np.linalg.cond(T))
+    if not cond <= max_condition:
+        raise ValueError(f"the eigenvectors of A have condition number {cond:.3g} > "
+                         f"max_condition {max_condition:.3g}: no well-conditioned modal form")
+    Ti = np.linalg.inv(T)
+    Am = Ti @ A @ T
+    n = A.shape[0]
+    bands = np.zeros((3, n))
+    bands[0] = np.diag(Am)
+    bands[1, :-1] = np.diag(Am, 1)
+    bands[2, 1:] = np.diag(Am, -1)
+    return bands, Ti @ B, C @ T, T
