@@ -9,6 +9,7 @@ import gustenv  # noqa: F401
 from gustenv.envs import ENV_ID, HALEEnv
 from gustenv.envs.linear_env import LinearHALEEnv
 from gustenv.linear.control import LQGController
+from gustenv.wind import WindField, von_karman
 
 from linear_helpers import DT, SMALL_LINEAR
 
@@ -106,3 +107,82 @@ def test_lqg_controller_runs_and_is_stabilising(kwargs):
         assert a.shape == (3,) and np.all(np.abs(a) <= 1)
         obs, r, term, trunc, info = env.step(a)
         assert not term
+
+
+class _Delegate(WindField):
+    """A wind object the env's kernel does not recognise: the same field sampled through
+    ``velocity`` in Python (the env's general path)."""
+
+    def __init__(self, field):
+        self.field = field
+
+    def velocity(self, points, t=0.0):
+        return self.field.velocity(points, t)
+
+
+def test_kernel_and_python_wind_paths_agree(kwargs):
+    """The frozen von Karman box sampled inside the step kernel and the same box behind a
+    plain WindField (sampled in Python, one physics step per kernel call) give the same
+    episode: observations, rewards and root loads to 1e-12 (the same arithmetic, by
+    construction), with two physics steps per agent step and the preview group on."""
+    field = von_karman("mild", seed=2)
+    opts = dict(kwargs, control_dt=2 * DT, heading=np.pi,
+                observation=("loads", "flight", "actuators", "tips", "preview"))
+    runs = []
+    for wind in (field, _Delegate(field)):
+        env = gym.make(ENV_ID, turbulence=wind, fidelity="linear", **opts)
+        obs, info0 = env.reset(seed=0)
+        rng = np.random.default_rng(4)
+        out = [np.concatenate([obs, [0.0], info0["root_loads"].ravel()])]
+        for _ in range(12):
+            obs, r, term, trunc, info = env.step(rng.uniform(-0.5, 0.5, 3).astype(np.float32))
+            out.append(np.concatenate([obs, [r], info["root_loads"].ravel()]))
+            assert not (term or trunc)
+        runs.append(np.array(out))
+    assert env.unwrapped._kind == 2
+    np.testing.assert_allclose(runs[0], runs[1], rtol=1e-12, atol=1e-12)
+
+
+def test_env_reproduces_the_linear_model(kwargs, small_linear):
+    """With zero action the env's root-load deviations are ``LinearModel.simulate`` of its
+    model through the same field, start point and heading (the env steps the same system
+    in modal coordinates, ``modal_form``: a similarity transform, identical outputs up to
+    round-off; here within 1e-9 of the peak)."""
+    field = von_karman("mild", seed=1)
+    env = gym.make(ENV_ID, turbulence=field, fidelity="linear", heading=np.pi, **kwargs)
+    env.reset(seed=0)
+    u = env.unwrapped
+    loads = []
+    for _ in range(u.max_steps):
+        *_, term, trunc, info = env.step(np.zeros(3, np.float32))
+        loads.append(info["root_loads"].ravel() - u._trim_loads.ravel())
+        if term or trunc:
+            break
+    sim = small_linear.simulate(field, len(loads) * DT, position=(0.0, 0.0, u.altitude),
+                                heading=np.pi)
+    rows = [small_linear.output_index[k] for k in ("torsion_right", "oop_right", "ip_right",
+                                                   "torsion_left", "oop_left", "ip_left")]
+    ref = sim["y"][1:, rows]
+    assert np.abs(ref).max() > 1.0
+    np.testing.assert_allclose(np.array(loads), ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+
+
+def test_reward_terms_are_the_nonlinear_envs(kwargs):
+    """The kernel's reward terms equal ``HALEEnv._reward_terms`` on the linear env's flight
+    state and the step's squared load deviations (one physics step per agent step)."""
+    env = gym.make(ENV_ID, turbulence="vonkarman", case="regular", fidelity="linear",
+                   reward_weights={"altitude": 3.0, "attitude": 2.0}, **kwargs)
+    u = env.unwrapped
+    env.reset(seed=5)
+    rng = np.random.default_rng(0)
+    for _ in range(10):
+        a = rng.uniform(-1, 1, 3).astype(np.float32)
+        obs, r, term, trunc, info = env.step(a)
+        d = (info["root_loads"] - u._trim_loads) / u.load_scale
+        ref = HALEEnv._reward_terms(u, (d ** 2).mean(axis=0), u._flight(),
+                                    a.astype(np.float64), bool(term))
+        for k, v in ref.items():
+            assert info[k] == pytest.approx(v, rel=1e-12, abs=1e-15), k
+        assert r == pytest.approx(sum(ref.values()), rel=1e-12, abs=1e-15)
+        if term or trunc:
+            break

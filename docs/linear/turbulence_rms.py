@@ -1,0 +1,90 @@
+"""Linear vs nonlinear env in mild von Karman turbulence: root-load RMS on the same seeds
+(issue 15; docs/verification.md item 33).
+
+Run from the repository root: ``python docs/linear/turbulence_rms.py [--seeds 0 1 2 3 4]
+[--duration 20]`` (each nonlinear episode is stored in ``docs/linear/runs/`` as soon as it is
+flown, so an interrupted run resumes). Writes ``docs/linear/turbulence_rms.json``.
+
+Both envs: ``gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild",
+duration=...)``, ``fidelity="nonlinear"`` (FSI tolerance 1e-4, the env's) and ``"linear"``,
+reset with the same seed (the same realisation of the pool), zero action. Compared: the RMS
+of the root OOP and torsion deviations from trim (both wings pooled) and the relative RMS
+difference of the OOP histories.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+RUNS = HERE / "runs"
+
+
+def episode(fidelity: str, seed: int, duration: float) -> np.ndarray:
+    """Root-load deviations (n, 2, 3) [N m] of a zero-action episode."""
+    import gymnasium as gym
+
+    import gustenv  # noqa: F401
+
+    env = gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild", duration=duration,
+                   fidelity=fidelity)
+    u = env.unwrapped
+    env.reset(seed=seed)
+    a = np.zeros(env.action_space.shape, np.float32)
+    out = []
+    t0, c0 = time.perf_counter(), time.process_time()
+    while True:
+        *_, term, trunc, info = env.step(a)
+        out.append(info["root_loads"] - u._trim_loads)
+        if term or trunc:
+            break
+    print(f"{fidelity} seed {seed}: {len(out)} steps, {time.perf_counter() - t0:.1f} s wall, "
+          f"{time.process_time() - c0:.1f} CPU-s, end: {info['termination_reason'] or info['truncation_reason']}",
+          flush=True)
+    return np.array(out)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
+    p.add_argument("--duration", type=float, default=20.0)
+    args = p.parse_args()
+    res = {"duration": args.duration, "seeds": {}}
+    for seed in args.seeds:
+        path = RUNS / f"env_vk_mild_{seed}_{args.duration:g}s.npy"
+        if path.exists():
+            nl = np.load(path)
+        else:
+            nl = episode("nonlinear", seed, args.duration)
+            RUNS.mkdir(exist_ok=True)
+            np.save(path, nl)
+        lin = episode("linear", seed, args.duration)
+        n = min(len(nl), len(lin))
+        nl, lin = nl[:n], lin[:n]
+
+        def rms(x):
+            return float(np.sqrt(np.mean(x ** 2)))
+
+        row = {"steps": n,
+               "oop_rms_nonlinear": rms(nl[..., 1]), "oop_rms_linear": rms(lin[..., 1]),
+               "torsion_rms_nonlinear": rms(nl[..., 0]), "torsion_rms_linear": rms(lin[..., 0]),
+               "oop_history_rel_rms_error": rms(lin[..., 1] - nl[..., 1]) / rms(nl[..., 1])}
+        row["oop_rms_ratio"] = row["oop_rms_linear"] / row["oop_rms_nonlinear"]
+        row["torsion_rms_ratio"] = row["torsion_rms_linear"] / row["torsion_rms_nonlinear"]
+        res["seeds"][str(seed)] = row
+        print(seed, json.dumps(row), flush=True)
+    ratios = [r["oop_rms_ratio"] for r in res["seeds"].values()]
+    res["oop_rms_ratio_range"] = [min(ratios), max(ratios)]
+    (HERE / "turbulence_rms.json").write_text(json.dumps(res, indent=2))
+    print(json.dumps(res, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
