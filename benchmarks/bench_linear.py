@@ -6,8 +6,11 @@ the one recorded when it was built) or ``--small`` (the test aircraft, ~1 minute
 Prints a markdown table; one core. Targets: ROM build <= 60 s for the flexible HALE; env
 >= 10,000 agent steps/s at the default control rate (control_dt = dt).
 
-Steps/s is ``--steps`` zero-action agent steps divided by their wall (and CPU) time, median
-of ``--repeat`` runs, per turbulence source; "model step" is ``LinearModel.step`` alone.
+Steps/s is ``--steps`` zero-action agent steps divided by their wall and CPU time
+(``time.process_time``: what one free core gives), median of ``--repeat`` runs, per
+turbulence source ("wind object": the same von Karman box behind a plain ``WindField``, the
+env's Python path for winds its step kernel does not sample itself); "LinearModel.step" is
+the model's own step alone.
 """
 
 from __future__ import annotations
@@ -53,6 +56,7 @@ def main():
     p.add_argument("--steps", type=int, default=20000)
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--workers", type=int, default=1, help="processes for a cold build")
+    p.add_argument("--quick", action="store_true", help="turbulence none and vonkarman only")
     p.add_argument("--vertical-only", action="store_true",
                    help="the model without the forward and lateral gust inputs")
     args = p.parse_args()
@@ -72,7 +76,6 @@ def main():
         lin_opts = {**lin_opts, "inputs": SMALL_LINEAR["inputs"]}
     t0 = time.perf_counter()
     lin = linearise(model, workers=args.workers, **kw, **lin_opts)
-    env_model = model if isinstance(model, str) else model
     load = time.perf_counter() - t0
     rows = [("ROM build (recorded at build)", f"{lin.info['build_time']:.1f} s",
              f"{lin.info['aero_order']} balanced + 4 kinematic states "
@@ -85,14 +88,30 @@ def main():
     for _ in range(n):
         lin.step(u, g)
     rows.append(("LinearModel.step", f"{n / (time.perf_counter() - t0):,.0f} steps/s", ""))
-    for source in ("none", "vonkarman"):
-        env = gym.make("gustenv/HALE-v0", turbulence=source, case="mild", fidelity="linear",
+    from gustenv.wind import WindField, von_karman
+
+    class Delegate(WindField):
+        def __init__(self, field):
+            self.field = field
+
+        def velocity(self, points, t=0.0):
+            return self.field.velocity(points, t)
+
+    load0 = Path("/proc/loadavg").read_text().split()[0]
+    sources = ["none", "vonkarman", "kaimal", "wind object"] if not args.quick else \
+        ["none", "vonkarman"]
+    for source in sources:
+        turb = Delegate(von_karman("mild", seed=0)) if source == "wind object" else source
+        extra = {"heading": np.pi} if source == "wind object" else {}
+        env = gym.make("gustenv/HALE-v0", turbulence=turb, case="mild", fidelity="linear",
                        aircraft=model, duration=120.0, turbulence_pool=1,
-                       linear_options=lin_opts, **kw)
-        wall, cpu = rate(env, args.steps, args.repeat)
+                       linear_options=lin_opts, **kw, **extra)
+        steps = args.steps if source != "wind object" else max(args.steps // 5, 1)
+        wall, cpu = rate(env, steps, args.repeat)
         rows.append((f"env step, turbulence={source}", f"{wall:,.0f} steps/s (wall)",
-                     f"{cpu:,.0f} steps/s (CPU)"))
-    print(f"Machine: {machine()}; load average {Path('/proc/loadavg').read_text().split()[0]}")
+                     f"{cpu:,.0f} steps/s (CPU), {1e6 / cpu:.0f} CPU-us per step"))
+    load1 = Path("/proc/loadavg").read_text().split()[0]
+    print(f"Machine: {machine()}; load average {load0} at start, {load1} at end")
     print(table(rows, ("what", "value", "notes")))
 
 

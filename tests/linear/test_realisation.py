@@ -158,3 +158,23 @@ def test_save_and_load_round_trip(tmp_path):
     assert np.array_equal(back.A, lin.A) and back.inputs == lin.inputs
     assert back.outputs == lin.outputs and back.info["lead_distance"] == 0.5
     assert np.array_equal(back.info["hankel_singular_values"], np.arange(3.0))
+
+
+def test_modal_form_is_a_similarity_transform():
+    """``modal_form`` (real block-diagonal coordinates, scipy.linalg.cdf2rdf) is a similarity
+    transform: the same eigenvalues and Markov parameters ``C A^(k-1) B`` to round-off; a
+    defective A (a Jordan block) has no well-conditioned modal form and is refused."""
+    from gustenv.linear import modal_form
+
+    A, B, C = _system(seed=3)
+    bands, Bm, Cm, T = modal_form(A, B, C)
+    n = A.shape[0]
+    Am = np.diag(bands[0]) + np.diag(bands[1, :-1], 1) + np.diag(bands[2, 1:], -1)
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(Am)),
+                       np.sort_complex(np.linalg.eigvals(A)), atol=1e-12)
+    Y, Ym = _markov(A, B, C, 200), _markov(Am, Bm, Cm, 200)
+    assert np.abs(Y).max() > 0.1
+    np.testing.assert_allclose(Ym, Y, rtol=0, atol=1e-10 * np.abs(Y).max())
+    assert np.allclose(T @ Am, A @ T, atol=1e-12) and Am.shape == (n, n)
+    with pytest.raises(ValueError, match="condition number"):
+        modal_form(np.array([[0.9, 1.0], [0.0, 0.9]]), np.ones((2, 1)), np.ones((1, 2)))
