@@ -7,7 +7,8 @@ flown, so an interrupted run resumes). Writes ``docs/linear/turbulence_rms.json`
 
 Both envs: ``gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild",
 duration=...)``, ``fidelity="nonlinear"`` (FSI tolerance 1e-4, the env's) and ``"linear"``,
-reset with the same seed (the same realisation of the pool), zero action. Compared: the RMS
+``turbulence_pool=None`` (every seed its own realisation), reset with the same seed (the
+same realisation in both), zero action. Compared: the RMS
 of the root OOP and torsion deviations from trim (both wings pooled) and the relative RMS
 difference of the OOP histories.
 """
@@ -33,7 +34,7 @@ def episode(fidelity: str, seed: int, duration: float) -> np.ndarray:
     import gustenv  # noqa: F401
 
     env = gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild", duration=duration,
-                   fidelity=fidelity)
+                   fidelity=fidelity, turbulence_pool=None)
     u = env.unwrapped
     env.reset(seed=seed)
     a = np.zeros(env.action_space.shape, np.float32)
@@ -44,7 +45,7 @@ def episode(fidelity: str, seed: int, duration: float) -> np.ndarray:
         out.append(info["root_loads"] - u._trim_loads)
         if term or trunc:
             break
-    print(f"{fidelity} seed {seed}: {len(out)} steps, {time.perf_counter() - t0:.1f} s wall, "
+    print(f"{fidelity} seed {seed} (realisation {info['turbulence_seed']}): {len(out)} steps, {time.perf_counter() - t0:.1f} s wall, "
           f"{time.process_time() - c0:.1f} CPU-s, end: {info['termination_reason'] or info['truncation_reason']}",
           flush=True)
     return np.array(out)
