@@ -15,7 +15,9 @@ relative RMS differences between:
   (quadratic) part of the amplitude dependence, i.e. the linearisation error at amplitude a;
 - the identified Markov parameters convolved with the sampled gust at the lead point (no
   realisation) and the balanced-truncated model: identification error vs realisation and
-  truncation error.
+  truncation error;
+- the same gust as a frozen box convected with a 5.05 m/s mean wind (the lead-point gust
+  input of a convected field).
 """
 
 from __future__ import annotations
@@ -128,6 +130,19 @@ def main():
         pair(f"{a:g} m/s: ROM vs NL 1e-6", y, plus)
         pair(f"{a:g} m/s: NL odd part vs NL 1e-6", 0.5 * (plus - mn), plus)
         pair(f"{a:g} m/s: ROM vs NL odd part", y, 0.5 * (plus - mn))
+    # the same 0.25 m/s gust as a frozen box convected with a 5.05 m/s mean wind (mild
+    # case U10): the lead-point input for a convected field
+    from gustenv.wind import GridField
+
+    U = 5.05
+    x = np.arange(-200.0, 200.0, 0.25)
+    wv = gust.velocity(np.column_stack([x, 0 * x, 0 * x + 10.0]), 0.0)
+    box = GridField(x, [0.0], [10.0], [0.0], *[c.reshape(1, 1, 1, -1) for c in
+                                                 (U + wv[:, 0], wv[:, 1], wv[:, 2])],
+                    frozen_velocity=(U, 0.0, 0.0))
+    conv_nl = nonlinear("gust_0.25_convected_tol1e-6", box, tr, model, 1e-6)
+    conv_lin = lin.simulate(box, DURATION, position=(0.0, 0.0, 10.0), heading=np.pi)["y"][1:]
+    pair("convected in 5.05 m/s: ROM vs NL 1e-6", conv_lin, conv_nl)
     (HERE / "torsion_error.json").write_text(json.dumps(res, indent=2))
     return 0
 

@@ -51,6 +51,49 @@ def episode(fidelity: str, seed: int, duration: float) -> np.ndarray:
     return np.array(out)
 
 
+def analyse(seed: int, nl: np.ndarray, duration: float) -> dict:
+    """Where the OOP-history difference of ``seed`` lies: the right-wing OOP of the env's
+    linear model (``LinearModel.simulate`` through the episode's field) without each gust
+    input, the share of the difference below 0.2 Hz, and the difference with the linear
+    history shifted by -8 ... 8 steps."""
+    import gymnasium as gym
+    from scipy.signal import butter, filtfilt
+
+    import gustenv  # noqa: F401
+    from gustenv.linear import LinearModel
+
+    env = gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild", duration=duration,
+                   fidelity="linear", turbulence_pool=None)
+    u = env.unwrapped
+    env.reset(seed=seed)
+    lin = u.linear
+    x = nl[:, 0, 1]
+
+    def rms(a):
+        return float(np.sqrt(np.mean(a ** 2)))
+
+    def oop(without=()):
+        B = lin.B.copy()
+        for k in without:
+            B[:, lin.input_index[k]] = 0.0
+        m = LinearModel(lin.A, B, lin.C, lin.D, lin.dt, lin.inputs, lin.outputs, lin.info)
+        y = m.simulate(u.wind, len(x) * lin.dt, position=u._pos0, heading=u.heading0)["y"]
+        return y[1:, lin.output_index["oop_right"]]
+
+    full = oop()
+    out = {"rel_rms_difference": rms(full - x) / rms(x)}
+    for g in lin.gusts:
+        out[f"without_{g}"] = rms(oop((g,)) - x) / rms(x)
+    b, a = butter(2, 0.2, fs=1.0 / lin.dt)
+    out["share_below_0.2Hz"] = rms(filtfilt(b, a, full - x)) / rms(full - x)
+    shifts = {}
+    for lag in range(-8, 9, 2):
+        d = full[lag:] - x[:len(x) - lag] if lag >= 0 else full[:lag] - x[-lag:]
+        shifts[str(lag)] = rms(d) / rms(x)
+    out["shifted_linear_by_steps"] = shifts
+    return out
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
@@ -80,6 +123,7 @@ def main():
         row["torsion_rms_ratio"] = row["torsion_rms_linear"] / row["torsion_rms_nonlinear"]
         res["seeds"][str(seed)] = row
         print(seed, json.dumps(row), flush=True)
+        res["seeds"][str(seed)]["analysis"] = analyse(seed, nl, args.duration)
     ratios = [r["oop_rms_ratio"] for r in res["seeds"].values()]
     res["oop_rms_ratio_range"] = [min(ratios), max(ratios)]
     (HERE / "turbulence_rms.json").write_text(json.dumps(res, indent=2))
