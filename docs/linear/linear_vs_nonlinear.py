@@ -31,7 +31,7 @@ RUNS = HERE / "runs"
 DT = 0.025
 
 
-def nonlinear(name, wind, duration, tr, model):
+def nonlinear(name, wind, duration, tr, model, fsi_tol=1e-4):
     """Root-load increments (n, 2, 3) of a nonlinear flight, cached in RUNS."""
     from gustenv.sim import Simulation
 
@@ -39,17 +39,19 @@ def nonlinear(name, wind, duration, tr, model):
     if path.exists():
         return np.load(path)
     sim = Simulation(model, wind, dt=DT, trim_result=tr, position=(0.0, 0.0, 10.0),
-                     heading=np.pi, rate_limits=False)
+                     heading=np.pi, rate_limits=False, fsi_tol=fsi_tol)
     ref = tr.root_loads()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     out = np.array([sim.step().root_loads - ref for _ in range(int(round(duration / DT)))])
-    print(f"{name}: {len(out)} nonlinear steps in {time.perf_counter() - t0:.0f} s", flush=True)
+    print(f"{name}: {len(out)} nonlinear steps in {time.perf_counter() - t0:.0f} s wall, "
+          f"{time.process_time() - c0:.0f} CPU-s", flush=True)
     RUNS.mkdir(exist_ok=True)
     np.save(path, out)
     return out
 
 
 def rel_rms(a, b):
+    """RMS of a - b relative to the RMS of b."""
     return float(np.sqrt(np.mean((a - b) ** 2) / np.mean(b ** 2)))
 
 

@@ -24,39 +24,21 @@ from __future__ import annotations
 
 import json
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
-RUNS = HERE / "runs"
-DT = 0.025
+sys.path.insert(0, str(HERE))
+from linear_vs_nonlinear import DT, rel_rms  # noqa: E402
+from linear_vs_nonlinear import nonlinear as _flight  # noqa: E402
+
 DURATION = 6.0
 
 
 def nonlinear(name, wind, tr, model, fsi_tol):
-    """Root-load increments (n, 2, 3) of a nonlinear flight, cached in RUNS."""
-    from gustenv.sim import Simulation
-
-    path = RUNS / f"{name}.npy"
-    if path.exists():
-        return np.load(path)
-    sim = Simulation(model, wind, dt=DT, trim_result=tr, position=(0.0, 0.0, 10.0),
-                     heading=np.pi, rate_limits=False, fsi_tol=fsi_tol)
-    ref = tr.root_loads()
-    t0, c0 = time.perf_counter(), time.process_time()
-    out = np.array([sim.step().root_loads - ref for _ in range(int(round(DURATION / DT)))])
-    print(f"{name}: {len(out)} nonlinear steps in {time.perf_counter() - t0:.0f} s wall, "
-          f"{time.process_time() - c0:.0f} CPU-s", flush=True)
-    RUNS.mkdir(exist_ok=True)
-    np.save(path, out)
-    return out
-
-
-def rel_rms(a, b):
-    """RMS of a - b relative to the RMS of b."""
-    return float(np.sqrt(np.mean((a - b) ** 2) / np.mean(b ** 2)))
+    """Root-load increments (n, 2, 3) of a 6 s nonlinear flight (stored in runs/)."""
+    return _flight(name, wind, DURATION, tr, model, fsi_tol)
 
 
 def main():

@@ -9,6 +9,13 @@ point, on the flight path ahead of the reference point, minus the wind at the st
 t = 0 (the air the aircraft is trimmed in, as in the nonlinear env); the aircraft's position
 follows the trimmed track plus the model's along-, cross-track and altitude deviations.
 
+One numba kernel (:mod:`gustenv.envs.linear_env_kernels`) does the whole agent step for the
+winds it samples itself (uniform winds, steady and frozen :class:`~gustenv.wind.GridField`:
+"none", von Kármán, Kaimal, Mann); other winds (time-resolved fields, wind objects) are
+sampled in Python around the same kernels. The model is stepped in its real modal
+coordinates (:func:`gustenv.linear.modal_form`, O(n) per physics step): ``env.x`` is that
+modal state, ``env.y`` the model's outputs.
+
 Differences from the nonlinear env (by construction of a linear model): the loads and
 flight state are deviations superposed linearly; ``ground_strike`` tests the trimmed
 aircraft's lowest point moved by the altitude deviation; ``solver_nonconvergence`` cannot
