@@ -56,7 +56,8 @@ def main():
     p.add_argument("--steps", type=int, default=20000)
     p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--workers", type=int, default=1, help="processes for a cold build")
-    p.add_argument("--quick", action="store_true", help="turbulence none and vonkarman only")
+    p.add_argument("--quick", action="store_true",
+                   help="without the Kaimal source (its box is generated on first use)")
     p.add_argument("--vertical-only", action="store_true",
                    help="the model without the forward and lateral gust inputs")
     args = p.parse_args()
@@ -83,11 +84,13 @@ def main():
             ("ROM from cache (this run)", f"{load:.2f} s", "")]
     u = np.zeros(len(lin.controls))
     g = np.zeros(len(lin.gusts))
-    n = 100000
-    t0 = time.perf_counter()
+    n = args.steps
+    t0, c0 = time.perf_counter(), time.process_time()
     for _ in range(n):
         lin.step(u, g)
-    rows.append(("LinearModel.step", f"{n / (time.perf_counter() - t0):,.0f} steps/s", ""))
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    rows.append(("LinearModel.step", f"{n / wall:,.0f} steps/s (wall)",
+                 f"{n / cpu:,.0f} steps/s (CPU)"))
     from gustenv.wind import WindField, von_karman
 
     class Delegate(WindField):
@@ -99,7 +102,7 @@ def main():
 
     load0 = Path("/proc/loadavg").read_text().split()[0]
     sources = ["none", "vonkarman", "kaimal", "wind object"] if not args.quick else \
-        ["none", "vonkarman"]
+        ["none", "vonkarman", "wind object"]
     for source in sources:
         turb = Delegate(von_karman("mild", seed=0)) if source == "wind object" else source
         extra = {"heading": np.pi} if source == "wind object" else {}

@@ -23,11 +23,11 @@ def flexible():
     return model, tr, LinearModel.load(ROM)
 
 
-def _fly(model, tr, wind, duration):
+def _fly(model, tr, wind, duration, fsi_tol=1e-4):
     from gustenv.sim import Simulation
 
     sim = Simulation(model, wind, dt=0.025, trim_result=tr, position=(0.0, 0.0, 10.0),
-                     heading=np.pi, rate_limits=False)
+                     heading=np.pi, rate_limits=False, fsi_tol=fsi_tol)
     ref = tr.root_loads()
     return np.array([sim.step().root_loads - ref for _ in range(int(round(duration / 0.025)))])
 
@@ -37,21 +37,28 @@ def _rel_rms(a, b):
 
 
 def test_small_gust_within_3_percent(flexible):
-    """0.25 m/s, 10 m vertical 1 - cos gust, 6 s: the root OOP increment of the linear model
-    within 3 % relative RMS of the nonlinear model's (item 33; measured 1.2 %). Torsion
-    (peak 1.9 N m) is held to 8 %: measured 7.0 % with the committed 121-state model and
-    6.2 % with the full 215-state ERA model, so the gap to the issue's 3 % is in the
-    identification, not the truncation (docs/linear/README.md)."""
+    """0.25 m/s, 10 m vertical 1 - cos gust, 6 s, against the converged nonlinear model (FSI
+    tolerance 1e-6; at the env's 1e-4 the reference's own torsion error is 4.3 %): the root
+    OOP increment of the linear model within 3 % relative RMS (item 33; measured 1.1 %), and
+    within 1 % of the odd part (NL(+a) - NL(-a)) / 2 for OOP and torsion (item 38; measured
+    0.19 % and 0.43 %). Torsion against the full nonlinear response is held to 3.5 %:
+    measured 3.00 %, its floor the nonlinear response's even part, 3.02 %
+    (docs/linear/README.md)."""
     from gustenv.wind import one_minus_cosine_gust
 
     model, tr, lin = flexible
     gust = one_minus_cosine_gust(10.0, 0.25, 5.0, axis=(-1.0, 0.0, 0.0))
-    nl = _fly(model, tr, gust, 6.0)
+    nl = _fly(model, tr, gust, 6.0, fsi_tol=1e-6)
+    minus = _fly(model, tr, one_minus_cosine_gust(10.0, -0.25, 5.0, axis=(-1.0, 0.0, 0.0)),
+                 6.0, fsi_tol=1e-6)
+    odd = 0.5 * (nl - minus)
     y = lin.simulate(gust, 6.0, position=(0.0, 0.0, 10.0), heading=np.pi,
                      mean_wind=np.zeros(3))["y"][1:]
     i = lin.output_index
     assert _rel_rms(y[:, i["oop_right"]], nl[:, 0, 1]) < 0.03
-    assert _rel_rms(y[:, i["torsion_right"]], nl[:, 0, 0]) < 0.08
+    assert _rel_rms(y[:, i["torsion_right"]], nl[:, 0, 0]) < 0.035
+    assert _rel_rms(y[:, i["oop_right"]], odd[:, 0, 1]) < 0.01
+    assert _rel_rms(y[:, i["torsion_right"]], odd[:, 0, 0]) < 0.01
 
 
 def test_mild_von_karman_oop_rms_within_10_percent(flexible):

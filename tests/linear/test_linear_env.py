@@ -9,7 +9,7 @@ import gustenv  # noqa: F401
 from gustenv.envs import ENV_ID, HALEEnv
 from gustenv.envs.linear_env import LinearHALEEnv
 from gustenv.linear.control import LQGController
-from gustenv.wind import WindField, von_karman
+from gustenv.wind import WindField, open_field, von_karman
 
 from linear_helpers import DT, SMALL_LINEAR
 
@@ -120,16 +120,18 @@ class _Delegate(WindField):
         return self.field.velocity(points, t)
 
 
-def test_kernel_and_python_wind_paths_agree(kwargs):
-    """The frozen von Karman box sampled inside the step kernel and the same box behind a
-    plain WindField (sampled in Python, one physics step per kernel call) give the same
-    episode: observations, rewards and root loads to 1e-12 (the same arithmetic, by
-    construction), with two physics steps per agent step and the preview group on."""
+def test_kernel_and_python_wind_paths_agree(kwargs, tmp_path):
+    """The frozen von Karman box sampled inside the step kernel (in memory, and written to
+    a file and memory-mapped read-only) and the same box behind a plain WindField (sampled
+    in Python, one physics step per kernel call) give the same episode: observations,
+    rewards and root loads to 1e-12 (the same arithmetic, by construction), with two
+    physics steps per agent step and the preview group on."""
     field = von_karman("mild", seed=2)
+    mapped = open_field(field.save(tmp_path / "vk.h5"))
     opts = dict(kwargs, control_dt=2 * DT, heading=np.pi,
                 observation=("loads", "flight", "actuators", "tips", "preview"))
     runs = []
-    for wind in (field, _Delegate(field)):
+    for wind in (field, mapped, _Delegate(field)):
         env = gym.make(ENV_ID, turbulence=wind, fidelity="linear", **opts)
         obs, info0 = env.reset(seed=0)
         rng = np.random.default_rng(4)
@@ -139,8 +141,9 @@ def test_kernel_and_python_wind_paths_agree(kwargs):
             out.append(np.concatenate([obs, [r], info["root_loads"].ravel()]))
             assert not (term or trunc)
         runs.append(np.array(out))
-    assert env.unwrapped._kind == 2
-    np.testing.assert_allclose(runs[0], runs[1], rtol=1e-12, atol=1e-12)
+        assert env.unwrapped._kind == (2 if isinstance(wind, _Delegate) else 1)
+    np.testing.assert_allclose(runs[0], runs[2], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(runs[1], runs[2], rtol=1e-12, atol=1e-12)
 
 
 def test_env_reproduces_the_linear_model(kwargs, small_linear):
