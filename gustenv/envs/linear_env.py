@@ -9,7 +9,7 @@ point, on the flight path ahead of the reference point, minus the wind at the st
 t = 0 (the air the aircraft is trimmed in, as in the nonlinear env); the aircraft's position
 follows the trimmed track plus the model's along-, cross-track and altitude deviations.
 
-One numba kernel (:mod:`gustenv.envs.linear_env_kernels`) does the whole agent step for the
+One numba kernel (:mod:`gustenv.envs._linear_kernels`) does the whole agent step for the
 winds it samples itself (uniform winds, steady and frozen :class:`~gustenv.wind.GridField`:
 "none", von Kármán, Kaimal, Mann); other winds (time-resolved fields, wind objects) are
 sampled in Python around the same kernels. The model is stepped in its real modal
@@ -31,7 +31,7 @@ import math
 import gymnasium as gym
 import numpy as np
 
-from gustenv.envs import linear_env_kernels as K
+from gustenv.envs import _linear_kernels as K
 from gustenv.envs.hale_env import HALEEnv
 from gustenv.errors import FieldBoundsError
 from gustenv.linear import linearise, modal_form
