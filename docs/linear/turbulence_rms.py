@@ -3,7 +3,10 @@
 
 Run from the repository root: ``python docs/linear/turbulence_rms.py [--seeds 0 1 2 3 4]
 [--duration 20]`` (each nonlinear episode is stored in ``docs/linear/runs/`` as soon as it is
-flown, so an interrupted run resumes). Writes ``docs/linear/turbulence_rms.json``.
+flown, so an interrupted run resumes). Writes ``docs/linear/turbulence_rms.json``;
+``--trajectory SEED ...`` instead writes ``docs/linear/turbulence_track.json``: the linear
+model driven by the gust along the nonlinear aircraft's own track (see
+:func:`trajectory_check`).
 
 Both envs: ``gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild",
 duration=...)``, ``fidelity="nonlinear"`` (FSI tolerance 1e-4, the env's) and ``"linear"``,
@@ -94,11 +97,73 @@ def analyse(seed: int, nl: np.ndarray, duration: float) -> dict:
     return out
 
 
+def trajectory_check(seed: int, duration: float) -> dict:
+    """The OOP-history difference of ``seed`` when the linear model takes its gust along the
+    *nonlinear* aircraft's track (lead point ahead of the nonlinear reference point) instead
+    of its own: separates the gust seen (the track) from the model's response to it.
+    Returns the relative RMS differences and the along-track offset of the two tracks [m]."""
+    import gymnasium as gym
+
+    import gustenv  # noqa: F401
+    from gustenv.linear.channels import GUST_INPUTS
+
+    path = RUNS / f"env_vk_mild_{seed}_{duration:g}s_track.npy"
+    nl_env = gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild",
+                      duration=duration, turbulence_pool=None)
+    nu = nl_env.unwrapped
+    nl_env.reset(seed=seed)
+    if path.exists():
+        track = np.load(path)
+    else:
+        a = np.zeros(nl_env.action_space.shape, np.float32)
+        track = [np.concatenate([nu.sim.flight_state()["position"], [0.0]])]
+        while True:
+            *_, term, trunc, info = nl_env.step(a)
+            track.append(np.concatenate([nu.sim.flight_state()["position"],
+                                         [info["root_loads"][0, 1] - nu._trim_loads[0, 1]]]))
+            if term or trunc:
+                break
+        track = np.array(track)
+        np.save(path, track)
+    env = gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild", duration=duration,
+                   fidelity="linear", turbulence_pool=None)
+    u = env.unwrapped
+    env.reset(seed=seed)
+    lin = u.linear
+    lin.reset()
+    wind, w0, axes = u.wind, u._w0, u._axes
+    rows = [GUST_INPUTS.index(g) for g in lin.gusts]
+    lead = lin.info["lead_distance"] * axes[0]
+    oop, own = [], []
+    a = np.zeros(env.action_space.shape, np.float32)
+    for k in range(len(track) - 1):
+        g = axes[rows] @ (wind.velocity((track[k, :3] + lead)[None], k * lin.dt)[0] - w0)
+        oop.append(lin.step(None, g)[lin.output_index["oop_right"]])
+        env.step(a)
+        own.append(u._reference_position())
+    oop, own, x = np.array(oop), np.array(own), track[1:, 3]
+
+    def rms(v):
+        return float(np.sqrt(np.mean(v ** 2)))
+
+    along = (own - track[1:, :3]) @ axes[0]
+    return {"rel_rms_difference_nonlinear_track": rms(oop - x) / rms(x),
+            "along_track_offset_max_m": float(np.abs(along).max()),
+            "along_track_offset_end_m": float(along[-1])}
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3, 4])
     p.add_argument("--duration", type=float, default=20.0)
+    p.add_argument("--trajectory", type=int, nargs="*", default=[],
+                   help="seeds for the gust-along-the-nonlinear-track check")
     args = p.parse_args()
+    if args.trajectory:
+        out = {str(s): trajectory_check(s, args.duration) for s in args.trajectory}
+        (HERE / "turbulence_track.json").write_text(json.dumps(out, indent=2))
+        print(json.dumps(out, indent=2))
+        return 0
     res = {"duration": args.duration, "seeds": {}}
     for seed in args.seeds:
         path = RUNS / f"env_vk_mild_{seed}_{args.duration:g}s.npy"
