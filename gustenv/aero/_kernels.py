@@ -1,6 +1,9 @@
 """Numba kernels of the vortex lattice: Biot–Savart of straight segments and the AIC.
 
-Every kernel takes flat float64 arrays (no Python objects), works on a whole batch of targets
+The segment law is written once, :func:`segment_law` (generic over float64 and float32);
+the segment-list kernels, the blocked grid kernels here and the far-wake kernel of
+:mod:`gustenv.aero.farfield` all call it. Every kernel takes flat float64 arrays (no Python
+objects), works on a whole batch of targets
 and sources in one call, and is compiled once per machine (``cache=True``). Sources are laid
 out coordinate-major, (3, ns), and the inner loop over sources is branch-free, so LLVM
 vectorises it (``fastmath``, ``error_model="numpy"``: no zero-division checks). The vortex lattice
@@ -25,44 +28,98 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["induced_velocity", "normalwash_matrix", "grid_induced_velocity", "grid_velocity",
-           "grid_ring_influence", "grid_normalwash", "grid_velocity_gradient"]
+__all__ = ["segment_law", "block_segment", "accumulate_segments", "BLOCK",
+           "induced_velocity", "normalwash_matrix",
+           "grid_normalwash_blocked", "grid_ring_velocity_blocked"]
 
 _INV_4PI = 1.0 / (4.0 * np.pi)
 
 
 _OPTS = dict(cache=True, fastmath=True, error_model="numpy")
 
+#: Targets per SIMD block of the blocked kernels (and of :mod:`gustenv.aero.farfield`).
+BLOCK = 16
+
 
 @njit(inline="always", **_OPTS)
-def _segment(px, py, pz, ax, ay, az, bx, by, bz, core2, rc4):
-    """Biot–Savart of a unit segment a→b at p: (k, cx, cy, cz) with velocity k·c."""
+def segment_law(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, g, cut, smooth, core, zero):
+    """The Biot–Savart law of a straight vortex segment a → b at a point p — the one
+    implementation every evaluator calls, in the dtype of its arguments (float64 or float32).
+
+    From r1 = p − a, r2 = p − b and their norms n1, n2 [m]: ``(k, cx, cy, cz)`` with the
+    induced velocity k·c [m/s], c = r1 × r2, ``k = g (n1 + n2) / (n1 n2 (n1 n2 + r1·r2))``
+    and g = Γ/4π [m²/s] (Katz & Plotkin 2001, eq. 10.115, in this form). Beside the segment
+    (r1·r2 < 0) ``n1 n2 + r1·r2`` cancels, so there it is taken as ``|c|² / (n1 n2 − r1·r2)``
+    (the same number: ``(n1 n2)² − (r1·r2)² = |c|²``). Zero inside the hard cut-off:
+    ``|c|² ≤ cut`` (cut = core² |r0|², r0 = b − a) or an end within ``core`` [m];
+    ``smooth`` = r_c⁴ |r0|⁴ > 0 applies the Vatistas factor (module docstring). ``zero`` is
+    0 in the evaluation dtype."""
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    nn = n1 * n2
+    dot = r1x * r2x + r1y * r2y + r1z * r2z
+    beside = dot < zero
+    num = (n1 + n2) * (nn - dot) if beside else n1 + n2
+    den = nn * (c2 if beside else nn + dot)
+    ok = (c2 > cut) & (min(n1, n2) > core)
+    k = g * num / den if ok else zero
+    if smooth > zero:
+        k = k * c2 / np.sqrt(c2 * c2 + smooth) if ok else zero
+    return k, cx, cy, cz
+
+
+@njit(inline="always", **_OPTS)
+def _segment(px, py, pz, ax, ay, az, bx, by, bz, core, rc4):
+    """:func:`segment_law` of a unit segment a→b at p (float64): (k, cx, cy, cz)."""
     r1x = px - ax
     r1y = py - ay
     r1z = pz - az
     r2x = px - bx
     r2y = py - by
     r2z = pz - bz
-    r0x = r1x - r2x
-    r0y = r1y - r2y
-    r0z = r1z - r2z
-    cx = r1y * r2z - r1z * r2y
-    cy = r1z * r2x - r1x * r2z
-    cz = r1x * r2y - r1y * r2x
-    c2 = cx * cx + cy * cy + cz * cz
-    n1s = r1x * r1x + r1y * r1y + r1z * r1z
-    n2s = r2x * r2x + r2y * r2y + r2z * r2z
-    l2 = r0x * r0x + r0y * r0y + r0z * r0z
-    ok = (c2 > core2 * l2) * (n1s > core2) * (n2s > core2) * 1.0
-    # inside the core every denominator is replaced by 1 (branch-free select), so k = 0
-    n1s = ok * n1s + (1.0 - ok)
-    n2s = ok * n2s + (1.0 - ok)
-    c2 = ok * c2 + (1.0 - ok)
-    k = ok * _INV_4PI * ((r0x * r1x + r0y * r1y + r0z * r1z) / np.sqrt(n1s)
-                         - (r0x * r2x + r0y * r2y + r0z * r2z) / np.sqrt(n2s)) / c2
-    if rc4 > 0.0:
-        k *= c2 / np.sqrt(c2 * c2 + rc4 * l2 * l2)
-    return k, cx, cy, cz
+    dx = bx - ax
+    dy = by - ay
+    dz = bz - az
+    l2 = dx * dx + dy * dy + dz * dz
+    return segment_law(r1x, r1y, r1z, np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z),
+                       r2x, r2y, r2z, np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z),
+                       _INV_4PI, core * core * l2, rc4 * l2 * l2, core, 0.0)
+
+
+@njit(inline="always", **_OPTS)
+def block_segment(R, a, b, j, g, cut, smooth, core, zero):
+    """:func:`segment_law` of the segment a → b at target j of a block, whose relative
+    vectors (x, y, z, |r|) from every vertex are ``R`` (nv, 4, BLOCK) in the evaluation
+    dtype."""
+    return segment_law(R[a, 0, j], R[a, 1, j], R[a, 2, j], R[a, 3, j], R[b, 0, j],
+                       R[b, 1, j], R[b, 2, j], R[b, 3, j], g, cut, smooth, core, zero)
+
+
+@njit(inline="always", **_OPTS)
+def accumulate_segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
+    """Add the velocity of the segments a → a + step, a in [a0, a1) (circulation ga[a],
+    cut-off la[a] = core² l², smooth core lr[a] = rc⁴ l⁴), at one block of targets to
+    (ux, uy, uz) (BLOCK,); all arithmetic in R's dtype, i4p = 1/4π and ``zero`` in it. The
+    smooth core takes its own loop so the plain one vectorises."""
+    for a in range(a0, a1):
+        g = ga[a]
+        if g == zero:
+            continue
+        g = g * i4p
+        if rc4 > 0.0:
+            for j in range(BLOCK):
+                k, cx, cy, cz = block_segment(R, a, a + step, j, g, la[a], lr[a], core, zero)
+                ux[j] += k * cx
+                uy[j] += k * cy
+                uz[j] += k * cz
+        else:
+            for j in range(BLOCK):
+                k, cx, cy, cz = block_segment(R, a, a + step, j, g, la[a], zero, core, zero)
+                ux[j] += k * cx
+                uy[j] += k * cy
+                uz[j] += k * cz
 
 
 @njit(**_OPTS)
@@ -87,13 +144,6 @@ def induced_velocity(targets, seg_a, seg_b, gamma, core, rc4, out):
     """
     nt = targets.shape[0]
     ns = seg_a.shape[1]
-    core2 = core * core
-    ax = seg_a[0]
-    ay = seg_a[1]
-    az = seg_a[2]
-    bx = seg_b[0]
-    by = seg_b[1]
-    bz = seg_b[2]
     for t in range(nt):
         px = targets[t, 0]
         py = targets[t, 1]
@@ -102,8 +152,8 @@ def induced_velocity(targets, seg_a, seg_b, gamma, core, rc4, out):
         uy = 0.0
         uz = 0.0
         for s in range(ns):
-            k, cx, cy, cz = _segment(px, py, pz, ax[s], ay[s], az[s], bx[s], by[s], bz[s],
-                                     core2, rc4)
+            k, cx, cy, cz = _segment(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
+                                     seg_b[0, s], seg_b[1, s], seg_b[2, s], core, rc4)
             k *= gamma[s]
             ux += k * cx
             uy += k * cy
@@ -144,13 +194,6 @@ def normalwash_matrix(targets, normals, seg_a, seg_b, ring_p, ring_m, core, rc4,
     """
     nt = targets.shape[0]
     ns = seg_a.shape[1]
-    core2 = core * core
-    ax = seg_a[0]
-    ay = seg_a[1]
-    az = seg_a[2]
-    bx = seg_b[0]
-    by = seg_b[1]
-    bz = seg_b[2]
     w = np.empty(ns)
     hit = -1
     for t in range(nt):
@@ -162,8 +205,8 @@ def normalwash_matrix(targets, normals, seg_a, seg_b, ring_p, ring_m, core, rc4,
         nz = normals[t, 2]
         zero = 0
         for s in range(ns):
-            k, cx, cy, cz = _segment(px, py, pz, ax[s], ay[s], az[s], bx[s], by[s], bz[s],
-                                     core2, rc4)
+            k, cx, cy, cz = _segment(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
+                                     seg_b[0, s], seg_b[1, s], seg_b[2, s], core, rc4)
             w[s] = k * (cx * nx + cy * ny + cz * nz)
             zero += k == 0.0
         for s in range(ns):
@@ -181,242 +224,11 @@ def normalwash_matrix(targets, normals, seg_a, seg_b, ring_p, ring_m, core, rc4,
 @njit(**_OPTS)
 def _on_segment(px, py, pz, seg_a, seg_b, core, t):
     """``t * ns + s`` for the first segment s that passes within ``core`` of p, else −1."""
-    ns = seg_a.shape[1]
-    for s in range(ns):
-        dx = seg_b[0, s] - seg_a[0, s]
-        dy = seg_b[1, s] - seg_a[1, s]
-        dz = seg_b[2, s] - seg_a[2, s]
-        l2 = dx * dx + dy * dy + dz * dz
-        qx = px - seg_a[0, s]
-        qy = py - seg_a[1, s]
-        qz = pz - seg_a[2, s]
-        u = (qx * dx + qy * dy + qz * dz) / l2 if l2 > 0.0 else 0.0
-        u = min(max(u, 0.0), 1.0)
-        ex = qx - u * dx
-        ey = qy - u * dy
-        ez = qz - u * dz
-        if ex * ex + ey * ey + ez * ez <= core * core:
-            return t * ns + s
+    for s in range(seg_a.shape[1]):
+        if _near(px - seg_a[0, s], py - seg_a[1, s], pz - seg_a[2, s], px - seg_b[0, s],
+                 py - seg_b[1, s], pz - seg_b[2, s], core):
+            return t * seg_a.shape[1] + s
     return -1
-
-
-@njit(**_OPTS)
-def grid_induced_velocity(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4,
-                          out):
-    """Velocity induced by vortex-lattice *grids*, sharing the work of each vertex.
-
-    Grid g has (rows[g]+1) × (cols[g]+1) vertices, flat and row-major from ``vert_off[g]`` in
-    ``verts``. ``g_span[a]`` is the circulation of the spanwise segment from vertex a to a+1
-    and ``g_chord[a]`` that of the chordwise segment from a to a + cols[g] + 1; both are zero
-    where there is no such segment (end of a row, last row), so each family is one long,
-    vectorisable loop. Per target, the distance to every vertex is computed once; a segment
-    then costs one division, with ``v = Γ/(4π) (|r1|+|r2|) / (|r1||r2|(|r1||r2| + r1·r2))
-    (r1 × r2)``, and the same core cut-off as :func:`induced_velocity`.
-
-    Parameters
-    ----------
-    targets : (nt, 3) float64
-        Points [m].
-    verts : (3, nv) float64
-        All grids' vertices [m], coordinate-major.
-    vert_off, rows, cols : (ng,) int64
-        Grid layout (see above).
-    g_span, g_chord : (nv,) float64
-        Net segment circulations [m²/s], indexed by the start vertex.
-    core : float
-        Cut-off radius [m].
-    rc4 : float
-        Fourth power of the smooth-core radius [m⁴] (0: hard cut-off only).
-    out : (nt, 3) float64
-        Velocity [m/s] added to in place.
-    """
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        for a in range(nv - 1):
-            k, cx, cy, cz = _pair(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1], rz[a + 1],
-                                  rn[a + 1], core, core2, rc4)
-            k *= g_span[a]
-            ux += k * cx
-            uy += k * cy
-            uz += k * cz
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-                b = a + st
-                k, cx, cy, cz = _pair(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
-                                      core, core2, rc4)
-                k *= g_chord[a]
-                ux += k * cx
-                uy += k * cy
-                uz += k * cz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-
-
-@njit(inline="always", **_OPTS)
-def _pair(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, core, core2, rc4):
-    """Unit-circulation segment from the target-to-end vectors r1, r2 and their norms."""
-    cx = r1y * r2z - r1z * r2y
-    cy = r1z * r2x - r1x * r2z
-    cz = r1x * r2y - r1y * r2x
-    c2 = cx * cx + cy * cy + cz * cz
-    d0x = r1x - r2x
-    d0y = r1y - r2y
-    d0z = r1z - r2z
-    l2 = d0x * d0x + d0y * d0y + d0z * d0z
-    ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-    nn = n1 * n2
-    den = nn * (nn + r1x * r2x + r1y * r2y + r1z * r2z)
-    k = ok * _INV_4PI * (n1 + n2) / (ok * den + (1.0 - ok))
-    if rc4 > 0.0:
-        k *= c2 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
-    return k, cx, cy, cz
-
-
-@njit(**_OPTS)
-def grid_ring_influence(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4,
-                        out, out_vel):
-    """Influence of unit-circulation rings laid out as grids: AIC and/or velocity matrix.
-
-    Surface g has a ring-vertex grid of (rows[g]+1) × (cols[g]+1) vertices (flat, row-major,
-    from ``vert_off[g]``) and rows[g] × cols[g] rings numbered from ``ring_off[g]``. Per
-    target the distance to every vertex is computed once, then every segment once, and each
-    ring gathers its four segments (leading +, trailing −, outer side +, inner side −): no
-    scatter, so every loop vectorises.
-
-    Parameters
-    ----------
-    targets : (nt, 3) float64
-        Points [m].
-    normals : (nt, 3) float64
-        Unit normals at the targets (used for ``out``).
-    verts : (3, nv) float64
-        Ring vertices [m], coordinate-major.
-    vert_off, rows, cols, ring_off : (ng,) int64
-        Layout (see above).
-    core : float
-        Cut-off radius [m].
-    rc4 : float
-        Fourth power of the smooth-core radius [m⁴] (0: hard cut-off only).
-    out : (nt, nr) float64 or (0, 0)
-        Normal-velocity influence [1/m], overwritten (skipped when empty).
-    out_vel : (nt, 3, nr) float64 or (0, 3, 0)
-        Velocity influence [1/m], overwritten (skipped when empty).
-
-    Returns
-    -------
-    hit : int
-        Index of the first target lying within ``core`` of a segment between its ends
-        (crossing or coincident surfaces), −1 if none; only checked when ``out`` is filled.
-    """
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    sx = np.zeros(nv)
-    sy = np.zeros(nv)
-    sz = np.zeros(nv)
-    hx = np.zeros(nv)
-    hy = np.zeros(nv)
-    hz = np.zeros(nv)
-    ks = np.zeros(nv)
-    kc = np.zeros(nv)
-    want_n = out.shape[0] > 0
-    want_v = out_vel.shape[0] > 0
-    hit = -1
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
-        for a in range(nv - 1):          # spanwise a -> a+1 (row ends: unused)
-            k, cx, cy, cz = _pair(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1], rz[a + 1],
-                                  rn[a + 1], core, core2, rc4)
-            ks[a] = k
-            sx[a] = k * cx
-            sy[a] = k * cy
-            sz[a] = k * cz
-        for g in range(rows.shape[0]):   # chordwise a -> a + cols + 1
-            st = cols[g] + 1
-            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-                b = a + st
-                k, cx, cy, cz = _pair(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
-                                      core, core2, rc4)
-                kc[a] = k
-                hx[a] = k * cx
-                hy[a] = k * cy
-                hz[a] = k * cz
-        nx = normals[t, 0]
-        ny = normals[t, 1]
-        nz = normals[t, 2]
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for i in range(rows[g]):
-                a0 = vert_off[g] + i * st
-                r0 = ring_off[g] + i * cols[g]
-                for j in range(cols[g]):
-                    a = a0 + j
-                    b = a + st
-                    wx = sx[a] - sx[b] + hx[a + 1] - hx[a]
-                    wy = sy[a] - sy[b] + hy[a + 1] - hy[a]
-                    wz = sz[a] - sz[b] + hz[a + 1] - hz[a]
-                    if want_n:
-                        out[t, r0 + j] = wx * nx + wy * ny + wz * nz
-                    if want_v:
-                        out_vel[t, 0, r0 + j] = wx
-                        out_vel[t, 1, r0 + j] = wy
-                        out_vel[t, 2, r0 + j] = wz
-        if want_n and hit < 0:
-            for g in range(rows.shape[0]):
-                st = cols[g] + 1
-                for i in range(rows[g] + 1):
-                    for j in range(cols[g] + 1):
-                        a = vert_off[g] + i * st + j
-                        if j < cols[g] and ks[a] == 0.0 and _near(rx[a], ry[a], rz[a], rx[a + 1],
-                                                                  ry[a + 1], rz[a + 1], core):
-                            hit = t
-                        if i < rows[g] and kc[a] == 0.0 and _near(rx[a], ry[a], rz[a],
-                                                                  rx[a + st], ry[a + st],
-                                                                  rz[a + st], core):
-                            hit = t
-    return hit
 
 
 @njit(inline="always", **_OPTS)
@@ -435,278 +247,10 @@ def _near(r1x, r1y, r1z, r2x, r2y, r2z, core):
 
 
 @njit(**_OPTS)
-def grid_velocity_gradient(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4,
-                           out, out_grad):
-    """Velocity and its gradient induced by vortex-lattice grids (layout and core as
-    :func:`grid_induced_velocity`).
-
-    For a segment a→b with ``v = k (r1 × r2)``, ``r1 = p − a``, ``r2 = p − b``: the cross
-    product changes as ``d(r1 × r2) = (r1 − r2) × dp`` and, with ``k = Γ/(4π) N / (P D)``,
-    ``N = |r1| + |r2|``, ``P = |r1||r2|``, ``D = P + r1·r2``, ``∇k = Γ/(4π) (α1 r1 + α2 r2)/(P D)``
-    with ``α_i = 1/|r_i| − N/|r_i|² − N P (|r_j|/|r_i| + 1)/(P D)`` — no division beyond one
-    reciprocal per vertex. The smooth core's factor f(|r1 × r2|²) is differentiated alike.
-    Inside the core both are zero.
-
-    Parameters
-    ----------
-    targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4
-        As :func:`grid_induced_velocity`.
-    out : (nt, 3) float64
-        Velocity [m/s], added to in place.
-    out_grad : (nt, 3, 3) float64
-        ``out_grad[t, i, j] = ∂v_i/∂p_j`` [1/s], added to in place.
-    """
-    if rc4 > 0.0:
-        _gradient_smooth(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4,
-                         out, out_grad)
-    else:
-        _gradient_hard(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out,
-                       out_grad)
-
-
-@njit(**_OPTS)
-def _gradient_hard(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out, out_grad):
-    """:func:`grid_velocity_gradient` with the hard cut-off only (no branch in the loop)."""
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    ng = rows.shape[0]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    # segment families: all spanwise (a → a+1) in one run, then each grid's chordwise
-    los = np.empty(ng + 1, dtype=np.int64)
-    his = np.empty(ng + 1, dtype=np.int64)
-    sts = np.empty(ng + 1, dtype=np.int64)
-    los[0] = 0
-    his[0] = nv - 1
-    sts[0] = 1
-    for g in range(ng):
-        los[g + 1] = vert_off[g]
-        his[g + 1] = vert_off[g] + rows[g] * (cols[g] + 1)
-        sts[g + 1] = cols[g] + 1
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    ri = np.empty(nv)
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            n = np.sqrt(ax * ax + ay * ay + az * az)
-            rn[v] = n
-            ri[v] = 1.0 / n
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        j00 = 0.0
-        j01 = 0.0
-        j02 = 0.0
-        j10 = 0.0
-        j11 = 0.0
-        j12 = 0.0
-        j20 = 0.0
-        j21 = 0.0
-        j22 = 0.0
-        for f in range(ng + 1):
-            st = sts[f]
-            l2s = ls if f == 0 else lc
-            gam = g_span if f == 0 else g_chord
-            for a in range(los[f], his[f]):
-                b = a + st
-                r1x = rx[a]
-                r1y = ry[a]
-                r1z = rz[a]
-                r2x = rx[b]
-                r2y = ry[b]
-                r2z = rz[b]
-                n1 = rn[a]
-                n2 = rn[b]
-                i1 = ri[a]
-                i2 = ri[b]
-                l2 = l2s[a]
-                cx = r1y * r2z - r1z * r2y
-                cy = r1z * r2x - r1x * r2z
-                cz = r1x * r2y - r1y * r2x
-                c2 = cx * cx + cy * cy + cz * cz
-                ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-                pp = n1 * n2
-                dd = pp + r1x * r2x + r1y * r2y + r1z * r2z
-                q0 = ok / (ok * pp * dd + (1.0 - ok))
-                nsum = n1 + n2
-                w = gam[a] * _INV_4PI * q0
-                k = w * nsum
-                e = nsum * pp * q0
-                al1 = w * (i1 - nsum * i1 * i1 - e * (n2 * i1 + 1.0))
-                al2 = w * (i2 - nsum * i2 * i2 - e * (n1 * i2 + 1.0))
-                gx = al1 * r1x + al2 * r2x
-                gy = al1 * r1y + al2 * r2y
-                gz = al1 * r1z + al2 * r2z
-                dx = r1x - r2x
-                dy = r1y - r2y
-                dz = r1z - r2z
-                ux += k * cx
-                uy += k * cy
-                uz += k * cz
-                j00 += cx * gx
-                j01 += cx * gy - k * dz
-                j02 += cx * gz + k * dy
-                j10 += cy * gx + k * dz
-                j11 += cy * gy
-                j12 += cy * gz - k * dx
-                j20 += cz * gx - k * dy
-                j21 += cz * gy + k * dx
-                j22 += cz * gz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-        out_grad[t, 0, 0] += j00
-        out_grad[t, 0, 1] += j01
-        out_grad[t, 0, 2] += j02
-        out_grad[t, 1, 0] += j10
-        out_grad[t, 1, 1] += j11
-        out_grad[t, 1, 2] += j12
-        out_grad[t, 2, 0] += j20
-        out_grad[t, 2, 1] += j21
-        out_grad[t, 2, 2] += j22
-
-
-@njit(**_OPTS)
-def _gradient_smooth(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out, out_grad):
-    """:func:`grid_velocity_gradient` with the smooth core (rc4 > 0)."""
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    ng = rows.shape[0]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    # segment families: all spanwise (a → a+1) in one run, then each grid's chordwise
-    los = np.empty(ng + 1, dtype=np.int64)
-    his = np.empty(ng + 1, dtype=np.int64)
-    sts = np.empty(ng + 1, dtype=np.int64)
-    los[0] = 0
-    his[0] = nv - 1
-    sts[0] = 1
-    for g in range(ng):
-        los[g + 1] = vert_off[g]
-        his[g + 1] = vert_off[g] + rows[g] * (cols[g] + 1)
-        sts[g + 1] = cols[g] + 1
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    ri = np.empty(nv)
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            n = np.sqrt(ax * ax + ay * ay + az * az)
-            rn[v] = n
-            ri[v] = 1.0 / n
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        j00 = 0.0
-        j01 = 0.0
-        j02 = 0.0
-        j10 = 0.0
-        j11 = 0.0
-        j12 = 0.0
-        j20 = 0.0
-        j21 = 0.0
-        j22 = 0.0
-        for f in range(ng + 1):
-            st = sts[f]
-            l2s = ls if f == 0 else lc
-            gam = g_span if f == 0 else g_chord
-            for a in range(los[f], his[f]):
-                b = a + st
-                r1x = rx[a]
-                r1y = ry[a]
-                r1z = rz[a]
-                r2x = rx[b]
-                r2y = ry[b]
-                r2z = rz[b]
-                n1 = rn[a]
-                n2 = rn[b]
-                i1 = ri[a]
-                i2 = ri[b]
-                l2 = l2s[a]
-                cx = r1y * r2z - r1z * r2y
-                cy = r1z * r2x - r1x * r2z
-                cz = r1x * r2y - r1y * r2x
-                c2 = cx * cx + cy * cy + cz * cz
-                ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-                pp = n1 * n2
-                dd = pp + r1x * r2x + r1y * r2y + r1z * r2z
-                q0 = ok / (ok * pp * dd + (1.0 - ok))
-                nsum = n1 + n2
-                w = gam[a] * _INV_4PI * q0
-                k = w * nsum
-                e = nsum * pp * q0
-                al1 = w * (i1 - nsum * i1 * i1 - e * (n2 * i1 + 1.0))
-                al2 = w * (i2 - nsum * i2 * i2 - e * (n1 * i2 + 1.0))
-                gx = al1 * r1x + al2 * r2x
-                gy = al1 * r1y + al2 * r2y
-                gz = al1 * r1z + al2 * r2z
-                dx = r1x - r2x
-                dy = r1y - r2y
-                dz = r1z - r2z
-                sq = 1.0 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
-                fc = c2 * sq
-                fp = 2.0 * k * rc4 * l2 * l2 * sq * sq * sq      # 2 k df/dc2; ∇c2/2 = c × d
-                gx = fc * gx + fp * (cy * dz - cz * dy)
-                gy = fc * gy + fp * (cz * dx - cx * dz)
-                gz = fc * gz + fp * (cx * dy - cy * dx)
-                k *= fc
-                ux += k * cx
-                uy += k * cy
-                uz += k * cz
-                j00 += cx * gx
-                j01 += cx * gy - k * dz
-                j02 += cx * gz + k * dy
-                j10 += cy * gx + k * dz
-                j11 += cy * gy
-                j12 += cy * gz - k * dx
-                j20 += cz * gx - k * dy
-                j21 += cz * gy + k * dx
-                j22 += cz * gz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-        out_grad[t, 0, 0] += j00
-        out_grad[t, 0, 1] += j01
-        out_grad[t, 0, 2] += j02
-        out_grad[t, 1, 0] += j10
-        out_grad[t, 1, 1] += j11
-        out_grad[t, 1, 2] += j12
-        out_grad[t, 2, 0] += j20
-        out_grad[t, 2, 1] += j21
-        out_grad[t, 2, 2] += j22
-
-
-@njit(**_OPTS)
-def _grid_lengths(verts, vert_off, rows, cols):
-    """Squared lengths (nv,) of the spanwise (a → a+1) and chordwise (a → a+cols+1) segments
-    of packed grids, indexed by the start vertex (0 where there is no such segment)."""
+def _grid_cutoffs(verts, vert_off, rows, cols, core, rc4):
+    """Cut-offs (core² l²) and smooth cores (rc⁴ l⁴) of the spanwise (a → a+1) and chordwise
+    (a → a+cols+1) segments of packed grids, indexed by the start vertex (nv,) each:
+    ``(cut_span, smooth_span, cut_chord, smooth_chord)``."""
     nv = verts.shape[1]
     ls = np.zeros(nv)
     lc = np.zeros(nv)
@@ -723,173 +267,23 @@ def _grid_lengths(verts, vert_off, rows, cols):
             dy = verts[1, b] - verts[1, a]
             dz = verts[2, b] - verts[2, a]
             lc[a] = dx * dx + dy * dy + dz * dz
-    return ls, lc
-
-
-@njit(inline="always", **_OPTS)
-def _pair_l(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, l2, core, core2, rc4):
-    """:func:`_pair` with the segment's squared length ``l2`` given (a per-segment constant)."""
-    cx = r1y * r2z - r1z * r2y
-    cy = r1z * r2x - r1x * r2z
-    cz = r1x * r2y - r1y * r2x
-    c2 = cx * cx + cy * cy + cz * cz
-    ok = (c2 > core2 * l2) * (n1 > core) * (n2 > core) * 1.0
-    nn = n1 * n2
-    den = nn * (nn + r1x * r2x + r1y * r2y + r1z * r2z)
-    k = ok * _INV_4PI * (n1 + n2) / (ok * den + (1.0 - ok))
-    if rc4 > 0.0:
-        k *= c2 / np.sqrt(c2 * c2 + rc4 * l2 * l2 + (1.0 - ok))
-    return k, cx, cy, cz
-
-
-@njit(**_OPTS)
-def grid_velocity(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out):
-    """:func:`grid_induced_velocity` with the segment lengths computed once per call rather
-    than once per target and segment (same arguments, same result to round-off)."""
-    nt = targets.shape[0]
-    nv = verts.shape[1]
     core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        for a in range(nv - 1):
-            k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1],
-                                    rz[a + 1], rn[a + 1], ls[a], core, core2, rc4)
-            k *= g_span[a]
-            ux += k * cx
-            uy += k * cy
-            uz += k * cz
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-                b = a + st
-                k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
-                                        lc[a], core, core2, rc4)
-                k *= g_chord[a]
-                ux += k * cx
-                uy += k * cy
-                uz += k * cz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-
-
-@njit(**_OPTS)
-def grid_normalwash(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4, out):
-    """AIC of unit-circulation rings laid out as grids (normal velocity only).
-
-    The normal-only counterpart of :func:`grid_ring_influence` (same layout, same result to
-    round-off): per target each segment's normal-wash is computed once and every ring
-    gathers its four sides. ``out`` (nt, nr) [1/m] is overwritten.
-
-    Returns
-    -------
-    hit : int
-        Index of the first target lying within ``core`` of a segment between its ends
-        (crossing or coincident surfaces), −1 if none.
-    """
-    nt = targets.shape[0]
-    nv = verts.shape[1]
-    core2 = core * core
-    vx = verts[0]
-    vy = verts[1]
-    vz = verts[2]
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    rx = np.empty(nv)
-    ry = np.empty(nv)
-    rz = np.empty(nv)
-    rn = np.empty(nv)
-    ws = np.zeros(nv)
-    wc = np.zeros(nv)
-    hit = -1
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        nx = normals[t, 0]
-        ny = normals[t, 1]
-        nz = normals[t, 2]
-        for v in range(nv):
-            ax = px - vx[v]
-            ay = py - vy[v]
-            az = pz - vz[v]
-            rx[v] = ax
-            ry[v] = ay
-            rz[v] = az
-            rn[v] = np.sqrt(ax * ax + ay * ay + az * az)
-        zero = 0.0
-        for a in range(nv - 1):
-            k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[a + 1], ry[a + 1],
-                                    rz[a + 1], rn[a + 1], ls[a], core, core2, rc4)
-            ws[a] = k * (cx * nx + cy * ny + cz * nz)
-            zero += (k == 0.0) * 1.0
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for a in range(vert_off[g], vert_off[g] + rows[g] * st):
-                b = a + st
-                k, cx, cy, cz = _pair_l(rx[a], ry[a], rz[a], rn[a], rx[b], ry[b], rz[b], rn[b],
-                                        lc[a], core, core2, rc4)
-                wc[a] = k * (cx * nx + cy * ny + cz * nz)
-                zero += (k == 0.0) * 1.0
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            for i in range(rows[g]):
-                a0 = vert_off[g] + i * st
-                r0 = ring_off[g] + i * cols[g]
-                for j in range(cols[g]):
-                    a = a0 + j
-                    out[t, r0 + j] = ws[a] - ws[a + st] + wc[a + 1] - wc[a]
-        if zero > 0.0 and hit < 0:
-            for g in range(rows.shape[0]):
-                st = cols[g] + 1
-                for i in range(rows[g] + 1):
-                    for j in range(cols[g] + 1):
-                        a = vert_off[g] + i * st + j
-                        if j < cols[g] and _near(rx[a], ry[a], rz[a], rx[a + 1], ry[a + 1],
-                                                 rz[a + 1], core):
-                            hit = t
-                        if i < rows[g] and _near(rx[a], ry[a], rz[a], rx[a + st], ry[a + st],
-                                                 rz[a + st], core):
-                            hit = t
-    return hit
-
-
-_BLOCK = 16      # targets per SIMD block of the *_blocked kernels
+    return core2 * ls, rc4 * ls * ls, core2 * lc, rc4 * lc * lc
 
 
 @njit(inline="always", **_OPTS)
 def _block_vectors(targets, t0, vx, vy, vz, R, tp):
     """Relative vectors (x, y, z, |r|) from every vertex to the targets t0 .. t0 + 15 into R
-    (nv, 4, _BLOCK) (tp: (3, _BLOCK) scratch); a short last block repeats target t0.
+    (nv, 4, BLOCK) (tp: (3, BLOCK) scratch); a short last block repeats target t0.
     Returns the block's size."""
-    nb = min(_BLOCK, targets.shape[0] - t0)
-    for j in range(_BLOCK):
+    nb = min(BLOCK, targets.shape[0] - t0)
+    for j in range(BLOCK):
         jj = t0 + j if j < nb else t0
         tp[0, j] = targets[jj, 0]
         tp[1, j] = targets[jj, 1]
         tp[2, j] = targets[jj, 2]
     for v in range(vx.shape[0]):
-        for j in range(_BLOCK):
+        for j in range(BLOCK):
             ax = tp[0, j] - vx[v]
             ay = tp[1, j] - vy[v]
             az = tp[2, j] - vz[v]
@@ -901,90 +295,13 @@ def _block_vectors(targets, t0, vx, vy, vz, R, tp):
 
 
 @njit(inline="always", **_OPTS)
-def _block_pair(R, a, b, j, la, lr, core, rc4):
-    """Biot–Savart of the unit segment a -> b at target j of a block: (k, c) with the velocity
-    k c [1/m], c = r1 x r2; zero within the cut-off (la = core^2 l^2, lr = rc^4 l^4)."""
-    cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-    cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-    cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-    c2 = cx * cx + cy * cy + cz * cz
-    n1 = R[a, 3, j]
-    n2 = R[b, 3, j]
-    nn = n1 * n2
-    den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                + R[a, 2, j] * R[b, 2, j])
-    ok = (c2 > la) & (n1 > core) & (n2 > core)
-    k = _INV_4PI * (n1 + n2) / den if ok else 0.0
-    if rc4 > 0.0:
-        k = k * c2 / np.sqrt(c2 * c2 + lr) if ok else 0.0
-    return k, cx, cy, cz
-
-
-@njit(inline="always", **_OPTS)
-def _block_pairs(R, a0, a1, step, g, l2, core, core2, rc4, ux, uy, uz):
-    """Accumulate the velocity of the segments a -> a + step (circulation g[a]), a in
-    [a0, a1), at one block of targets. The smooth core takes its own loop so the plain one
-    vectorises."""
-    for a in range(a0, a1):
-        ga = g[a]
-        if ga == 0.0:
-            continue
-        la = core2 * l2[a]
-        if rc4 > 0.0:
-            lr = rc4 * l2[a] * l2[a]
-            for j in range(_BLOCK):
-                k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
-                ux[j] += ga * k * cx
-                uy[j] += ga * k * cy
-                uz[j] += ga * k * cz
-        else:
-            for j in range(_BLOCK):
-                k, cx, cy, cz = _block_pair(R, a, a + step, j, la, 0.0, core, 0.0)
-                ux[j] += ga * k * cx
-                uy[j] += ga * k * cy
-                uz[j] += ga * k * cz
-
-
-@njit(**_OPTS)
-def grid_velocity_blocked(targets, verts, vert_off, rows, cols, g_span, g_chord, core, rc4, out):
-    """:func:`grid_velocity` vectorised over blocks of 16 targets (same arguments, same
-    result to round-off, ~2.5x faster on AVX2): per block the relative vectors to every
-    vertex are formed once, then every segment is evaluated for the 16 targets at once.
-    """
-    nv = verts.shape[1]
-    core2 = core * core
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    R = np.empty((nv, 4, _BLOCK))
-    tp = np.empty((3, _BLOCK))
-    ux = np.empty(_BLOCK)
-    uy = np.empty(_BLOCK)
-    uz = np.empty(_BLOCK)
-    for t0 in range(0, targets.shape[0], _BLOCK):
-        nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
-        ux[:] = 0.0
-        uy[:] = 0.0
-        uz[:] = 0.0
-        if nv > 1:
-            _block_pairs(R, 0, nv - 1, 1, g_span, ls, core, core2, rc4, ux, uy, uz)
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            _block_pairs(R, vert_off[g], vert_off[g] + rows[g] * st, st, g_chord, lc, core,
-                         core2, rc4, ux, uy, uz)
-        for j in range(nb):
-            out[t0 + j, 0] += ux[j]
-            out[t0 + j, 1] += uy[j]
-            out[t0 + j, 2] += uz[j]
-
-
-@njit(inline="always", **_OPTS)
-def _block_normalwash(R, N, a0, a1, step, l2, core, core2, rc4, w, zero):
+def _block_normalwash(R, N, a0, a1, step, cut, smooth, core, w, zero):
     """Normal-wash of the unit segments a -> a + step, a in [a0, a1), at one block of
-    targets (normals N (3, _BLOCK)) into w (nv, _BLOCK); counts cut-off pairs in zero."""
+    targets (normals N (3, BLOCK)) into w (nv, BLOCK); counts cut-off pairs in zero."""
     for a in range(a0, a1):
-        la = core2 * l2[a]
-        lr = rc4 * l2[a] * l2[a]
-        for j in range(_BLOCK):
-            k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
+        for j in range(BLOCK):
+            k, cx, cy, cz = block_segment(R, a, a + step, j, _INV_4PI, cut[a], smooth[a], core,
+                                          0.0)
             w[a, j] = k * (cx * N[0, j] + cy * N[1, j] + cz * N[2, j])
             zero[j] += 1.0 if k == 0.0 else 0.0
 
@@ -992,32 +309,44 @@ def _block_normalwash(R, N, a0, a1, step, l2, core, core2, rc4, w, zero):
 @njit(**_OPTS)
 def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4,
                             out):
-    """:func:`grid_normalwash` vectorised over blocks of 16 targets (same arguments, result
-    and crossing report)."""
+    """AIC of unit-circulation rings laid out as grids, overwritten into ``out`` (nt, nr) [1/m].
+
+    Surface g has (rows[g]+1) × (cols[g]+1) ring vertices, flat and row-major from
+    ``vert_off[g]`` in ``verts`` (3, nv) [m], and rows[g] × cols[g] rings numbered from
+    ``ring_off[g]``; ``out[t, r]`` is the velocity along
+    ``normals[t]`` induced at ``targets[t]`` by ring r of unit circulation. Per block of 16
+    targets each segment's normal-wash is computed once and every ring gathers its four
+    sides (leading +, trailing −, outer side +, inner side −).
+
+    Returns
+    -------
+    hit : int
+        Index of the first target lying within ``core`` of a segment between its ends
+        (crossing or coincident surfaces), −1 if none.
+    """
     nv = verts.shape[1]
-    core2 = core * core
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    R = np.empty((nv, 4, _BLOCK))
-    tp = np.empty((3, _BLOCK))
-    N = np.empty((3, _BLOCK))
-    ws = np.zeros((nv, _BLOCK))
-    wc = np.zeros((nv, _BLOCK))
-    zero = np.empty(_BLOCK)
+    cs, ss, cc, sc = _grid_cutoffs(verts, vert_off, rows, cols, core, rc4)
+    R = np.empty((nv, 4, BLOCK))
+    tp = np.empty((3, BLOCK))
+    N = np.empty((3, BLOCK))
+    ws = np.zeros((nv, BLOCK))
+    wc = np.zeros((nv, BLOCK))
+    zero = np.empty(BLOCK)
     hit = -1
-    for t0 in range(0, targets.shape[0], _BLOCK):
+    for t0 in range(0, targets.shape[0], BLOCK):
         nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
-        for j in range(_BLOCK):
+        for j in range(BLOCK):
             jj = t0 + j if j < nb else t0
             N[0, j] = normals[jj, 0]
             N[1, j] = normals[jj, 1]
             N[2, j] = normals[jj, 2]
             zero[j] = 0.0
         if nv > 1:
-            _block_normalwash(R, N, 0, nv - 1, 1, ls, core, core2, rc4, ws, zero)
+            _block_normalwash(R, N, 0, nv - 1, 1, cs, ss, core, ws, zero)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
-            _block_normalwash(R, N, vert_off[g], vert_off[g] + rows[g] * st, st, lc, core,
-                              core2, rc4, wc, zero)
+            _block_normalwash(R, N, vert_off[g], vert_off[g] + rows[g] * st, st, cc, sc, core,
+                              wc, zero)
         for j in range(nb):
             t = t0 + j
             for g in range(rows.shape[0]):
@@ -1046,14 +375,13 @@ def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_
 
 
 @njit(inline="always", **_OPTS)
-def _block_segment_velocity(R, a0, a1, step, l2, core, core2, rc4, w):
+def _block_segment_velocity(R, a0, a1, step, cut, smooth, core, w):
     """Velocity per unit circulation of the segments a -> a + step, a in [a0, a1), at one
-    block of targets, into w (nv, 3, _BLOCK)."""
+    block of targets, into w (nv, 3, BLOCK)."""
     for a in range(a0, a1):
-        la = core2 * l2[a]
-        lr = rc4 * l2[a] * l2[a]
-        for j in range(_BLOCK):
-            k, cx, cy, cz = _block_pair(R, a, a + step, j, la, lr, core, rc4)
+        for j in range(BLOCK):
+            k, cx, cy, cz = block_segment(R, a, a + step, j, _INV_4PI, cut[a], smooth[a], core,
+                                          0.0)
             w[a, 0, j] = k * cx
             w[a, 1, j] = k * cy
             w[a, 2, j] = k * cz
@@ -1062,25 +390,23 @@ def _block_segment_velocity(R, a0, a1, step, l2, core, core2, rc4, w):
 @njit(**_OPTS)
 def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, core, rc4,
                                out_vel_t):
-    """The velocity matrix of :func:`grid_ring_influence`, transposed: ``out_vel_t``
-    (nr, 3, nt) [1/m], overwritten (ring, component, target; the same values to round-off),
-    vectorised over blocks of 16 targets (the ring gather then writes 16 contiguous
-    targets at a time)."""
+    """Velocity per unit ring circulation (layout of :func:`grid_normalwash_blocked`),
+    overwritten into ``out_vel_t`` (nr, 3, nt) [1/m] (ring, component, target), vectorised
+    over blocks of 16 targets (the ring gather writes 16 contiguous targets at a time)."""
     nv = verts.shape[1]
-    core2 = core * core
-    ls, lc = _grid_lengths(verts, vert_off, rows, cols)
-    R = np.empty((nv, 4, _BLOCK))
-    tp = np.empty((3, _BLOCK))
-    S = np.zeros((nv, 3, _BLOCK))
-    H = np.zeros((nv, 3, _BLOCK))
-    for t0 in range(0, targets.shape[0], _BLOCK):
+    cs, ss, cc, sc = _grid_cutoffs(verts, vert_off, rows, cols, core, rc4)
+    R = np.empty((nv, 4, BLOCK))
+    tp = np.empty((3, BLOCK))
+    S = np.zeros((nv, 3, BLOCK))
+    H = np.zeros((nv, 3, BLOCK))
+    for t0 in range(0, targets.shape[0], BLOCK):
         nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
         if nv > 1:
-            _block_segment_velocity(R, 0, nv - 1, 1, ls, core, core2, rc4, S)
+            _block_segment_velocity(R, 0, nv - 1, 1, cs, ss, core, S)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
-            _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, lc, core,
-                                    core2, rc4, H)
+            _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, cc, sc,
+                                    core, H)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
             for i in range(rows[g]):
@@ -1090,8 +416,8 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
                     a = a0 + c
                     b = a + st
                     for x in range(3):
-                        if nb == _BLOCK:        # constant trip count: vectorised stores
-                            for j in range(_BLOCK):
+                        if nb == BLOCK:        # constant trip count: vectorised stores
+                            for j in range(BLOCK):
                                 out_vel_t[r0 + c, x, t0 + j] = (S[a, x, j] - S[b, x, j]
                                                                 + H[a + 1, x, j] - H[a, x, j])
                         else:

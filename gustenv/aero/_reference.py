@@ -1,4 +1,4 @@
-"""Slow, obviously-correct NumPy reference of the Biot–Savart law, for the kernel tests.
+"""Slow, obviously-correct NumPy references of the aerodynamic kernels, for the tests.
 
 Rings are given by their four corners (no shared-segment bookkeeping), the segment formula
 is written as in Katz & Plotkin, *Low-Speed Aerodynamics* (2001), eq. 10.115, with the same
@@ -9,7 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["segment_velocity_reference", "ring_velocity_reference", "ring_aic_reference"]
+from gustenv.aero.forces import AeroResult
+from gustenv.aero.circulation import segment_gamma
+from gustenv.aero.lattice import Lattice, cross, grid_segments
+
+__all__ = ["segment_velocity_reference", "ring_velocity_reference", "ring_aic_reference",
+           "compute_loads_reference", "station_loads_reference", "wake_segments",
+           "far_wake_segments"]
 
 
 def segment_velocity_reference(targets, a, b, gamma, core, rc=0.0):
@@ -52,3 +58,96 @@ def ring_aic_reference(targets, normals, rings, core):
         v = ring_velocity_reference(targets, rings[r:r + 1], np.ones(1), core)
         aic[:, r] = np.einsum("ij,ij->i", v, normals)
     return aic
+
+
+def compute_loads_reference(lattice: Lattice, t: float, gamma: np.ndarray,
+                            gamma_dot: np.ndarray, v_mid: np.ndarray, rho: float) -> AeroResult:
+    """NumPy version of :func:`gustenv.aero.forces.compute_loads` (same result to
+    round-off)."""
+    g = lattice.geometry
+    dl = g.seg_b - g.seg_a
+    f_unit = rho * cross(v_mid, dl)
+    f_unit[g.trailing] = 0.0
+    gp = np.where(g.ring_p >= 0, gamma[np.maximum(g.ring_p, 0)], 0.0)
+    gm = np.where(g.ring_m >= 0, gamma[np.maximum(g.ring_m, 0)], 0.0)
+    seg_force = (gp - gm)[:, None] * f_unit
+    nb = gamma.shape[0]
+    panel = np.zeros((nb, 3))
+    okp = g.ring_p >= 0
+    okm = g.ring_m >= 0
+    for c in range(3):
+        panel[:, c] = (np.bincount(g.ring_p[okp], gp[okp] * f_unit[okp, c], minlength=nb)
+                       - np.bincount(g.ring_m[okm], gm[okm] * f_unit[okm, c], minlength=nb))
+    unsteady = (rho * g.unsteady_area * gamma_dot)[:, None] * g.normals
+    return AeroResult(lattice=lattice, t=float(t), gamma=gamma, gamma_dot=gamma_dot,
+                      segment_force=seg_force, segment_point=0.5 * (g.seg_a + g.seg_b),
+                      panel_force=panel + unsteady, panel_force_unsteady=unsteady)
+
+
+def station_loads_reference(result, name: str, points=None) -> tuple:
+    """NumPy version of :meth:`gustenv.aero.AeroResult.station_loads` of ``result``
+    (same result to round-off)."""
+    k, s, sl = result._slice(name)
+    g = result.lattice.geometry
+    if points is None:
+        ref = 0.5 * (s.vertices[0] + s.vertices[-1])
+    else:
+        ref = np.asarray(points, dtype=np.float64)
+    sel = g.seg_surface == k
+    col = g.seg_col[sel]
+    span = g.seg_spanwise[sel]
+    f = result.segment_force[sel]
+    x = result.segment_point[sel]
+    w = np.where(span, 0.5, 1.0)[:, None]
+    # each segment to its own column (half for spanwise ones), spanwise ones also half to
+    # the next column; the panels' unsteady forces half to each side
+    fu = 0.5 * result.panel_force_unsteady[sl].reshape(s.m, s.n, 3)
+    xu = g.unsteady_point[sl].reshape(s.m, s.n, 3)
+    pcol = np.broadcast_to(np.arange(s.n), (s.m, s.n)).ravel()
+    idx = np.concatenate([col, col[span] + 1, pcol, pcol + 1])
+    fc = np.concatenate([f * w, 0.5 * f[span], fu.reshape(-1, 3), fu.reshape(-1, 3)])
+    xc = np.concatenate([x, x[span], xu.reshape(-1, 3), xu.reshape(-1, 3)])
+    mc = np.cross(xc - ref[idx], fc)
+    nst = s.n + 1
+    forces = np.column_stack([np.bincount(idx, fc[:, i], nst) for i in range(3)])
+    moments = np.column_stack([np.bincount(idx, mc[:, i], nst) for i in range(3)])
+    return forces, moments
+
+
+def wake_segments(wakes) -> tuple:
+    """Unique segments (ns, 3), (ns, 3) [m] and net circulations (ns,) [m²/s] of all
+    :class:`~gustenv.aero.wake.Wake` s: the segment form of the wake, for the segment kernels
+    (the solver packs it as ring grids, :func:`gustenv.aero.farfield.pack_far_wake`)."""
+    sa, sb, sg = [], [], []
+    for w in wakes:
+        if w.rows == 0:
+            continue
+        ia, ib, rp, rm, *_ = grid_segments(w.rows, w.n)
+        V = w.vertices.reshape(-1, 3)
+        sa.append(V[ia])
+        sb.append(V[ib])
+        sg.append(segment_gamma(rp, rm, w.gamma.reshape(-1)))
+    if not sa:
+        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0)
+    return np.concatenate(sa), np.concatenate(sb), np.concatenate(sg)
+
+
+def far_wake_segments(wakes) -> tuple:
+    """:func:`wake_segments` of the far part of the wakes (ring rows ≥ 1 and the spanwise
+    segment on vertex row 1, ``Γ_1 − Γ_0``): the wakes without their first row, plus that
+    row's trailing side (−Γ_0) on vertex row 1."""
+    from gustenv.aero.wake import Wake
+    tails, sa, sb, sg = [], [], [], []
+    for w in wakes:
+        if w.rows == 0:
+            continue
+        t = Wake(w.name, w.n, None)
+        t.vertices, t.gamma = w.vertices[1:], w.gamma[1:]
+        tails.append(t)
+        sa.append(w.vertices[1, :-1])
+        sb.append(w.vertices[1, 1:])
+        sg.append(-w.gamma[0])
+    a, b, g = wake_segments(tails)
+    if not sa:
+        return a, b, g
+    return (np.concatenate([a] + sa), np.concatenate([b] + sb), np.concatenate([g] + sg))

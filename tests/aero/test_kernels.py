@@ -26,15 +26,17 @@ def _rings(P):
 
 
 def test_straight_segment_matches_infinite_line():
-    """A segment 2e4 long, seen from its middle at h = 0.3, induces Γ/(2πh) (Biot–Savart,
-    Katz & Plotkin 2001 eq. 2.72) perpendicular to it, to 1e-8 relative."""
+    """A segment 2e4 long, seen from its middle at h = 0.3, induces Γ/(2πh) times the
+    finite-length factor (Biot–Savart, Katz & Plotkin 2001 eq. 2.72) perpendicular to it, to
+    1e-12 relative: the law is evaluated without the cancellation of ``|r1||r2| + r1·r2``
+    beside a long segment (that form alone loses ~4e-8 here)."""
     a = np.array([[0.0, -1e4, 0.0]])
     b = np.array([[0.0, 1e4, 0.0]])
     out = np.zeros((1, 3))
     _kernels.induced_velocity(np.array([[0.3, 0.0, 0.0]]), _cm(a), _cm(b), np.array([2.0]),
                               1e-6, 0.0, out)
-    expected = 2.0 / (2 * np.pi * 0.3) * (1 - 0.5 * (0.3 / 1e4) ** 2)
-    np.testing.assert_allclose(out[0], [0.0, 0.0, -expected], rtol=1e-8, atol=1e-14)
+    expected = 2.0 / (2 * np.pi * 0.3) / np.sqrt(1 + (0.3 / 1e4) ** 2)
+    np.testing.assert_allclose(out[0], [0.0, 0.0, -expected], rtol=1e-12, atol=1e-14)
 
 
 def test_square_ring_centre_velocity():
@@ -101,11 +103,14 @@ def test_core_cutoff_and_crossing_flag():
                                       -np.ones(1, np.int64), 1e-6, 0.0, aic) == -1
 
 
-def test_grid_kernel_matches_segments_and_reference():
-    """The vertex-sharing wake-grid kernel equals the segment kernel and the ring-by-ring
-    NumPy reference on two random warped wakes (1e-11), and near + far = all rows."""
+def test_ring_grid_kernel_matches_segments_and_reference():
+    """The wake packed as ring grids — first row (``pack_near_row``) plus the rest
+    (``pack_far_wake``), evaluated by the far-field kernel exactly — equals the segment
+    kernel and the ring-by-ring NumPy reference on two random warped wakes (1e-11)."""
     from gustenv.aero.circulation import velocity_from_segments
-    from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids, wake_segments
+    from gustenv.aero._reference import wake_segments
+    from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_near_row
+    from gustenv.aero.wake import Wake
 
     rng = np.random.default_rng(4)
     wakes = []
@@ -115,54 +120,25 @@ def test_grid_kernel_matches_segments_and_reference():
         w.gamma = rng.standard_normal((k, n))
         wakes.append(w)
     targets = rng.uniform(-1, 6, (40, 3))
-    grid = velocity_from_grids(targets, wake_grids(wakes), 1e-6)
+    lab = np.zeros(40, dtype=np.int64)
+    grid = far_wake_velocity(targets, lab, pack_near_row(wakes), core=1e-6)
+    far_wake_velocity(targets, lab, pack_far_wake(wakes), core=1e-6, out=grid)
     seg = velocity_from_segments(targets, *wake_segments(wakes), 1e-6)
     ref = sum(ring_velocity_reference(targets, _rings(w.vertices), w.gamma.reshape(-1), 1e-6)
               for w in wakes)
     np.testing.assert_allclose(grid, seg, rtol=1e-11, atol=1e-12)
     np.testing.assert_allclose(grid, ref, rtol=1e-11, atol=1e-12)
-    parts = (velocity_from_grids(targets, wake_grids(wakes, "near"), 1e-6)
-             + velocity_from_grids(targets, wake_grids(wakes, "far"), 1e-6))
-    np.testing.assert_allclose(parts, grid, rtol=1e-12, atol=1e-13)
-
-
-def test_grid_ring_influence_matches_reference():
-    """Grid AIC and velocity matrix (two packed random warped grids, 2×3 and 3×2 rings) equal
-    the ring-by-ring NumPy reference (1e-11); no crossing is reported for off-lattice points,
-    and a point on a bound segment is reported."""
-    rng = np.random.default_rng(5)
-    grids = [_random_grid(rng, 2, 3), _random_grid(rng, 3, 2) + [0.0, 0.0, 2.0]]
-    verts = _cm(np.concatenate([P.reshape(-1, 3) for P in grids]))
-    off = np.array([0, 12], dtype=np.int64)
-    rows = np.array([2, 3], dtype=np.int64)
-    cols = np.array([3, 2], dtype=np.int64)
-    ring_off = np.array([0, 6], dtype=np.int64)
-    rings = np.concatenate([_rings(P) for P in grids])
-    targets = rng.uniform(-1, 4, (15, 3))
-    normals = rng.standard_normal((15, 3))
-    normals /= np.linalg.norm(normals, axis=1)[:, None]
-    aic = np.empty((15, 12))
-    vel = np.empty((15, 3, 12))
-    assert _kernels.grid_ring_influence(targets, normals, verts, off, rows, cols, ring_off,
-                                        1e-6, 0.0, aic, vel) == -1
-    np.testing.assert_allclose(aic, ring_aic_reference(targets, normals, rings, 1e-6),
-                               rtol=1e-11, atol=1e-12)
-    for r in range(12):
-        g = np.zeros(12)
-        g[r] = 1.0
-        np.testing.assert_allclose(vel[:, :, r], ring_velocity_reference(targets, rings, g, 1e-6),
-                                   rtol=1e-11, atol=1e-12)
-    on = 0.5 * (grids[1][1, 0] + grids[1][1, 1])[None]     # midpoint of a bound segment
-    assert _kernels.grid_ring_influence(on, normals[:1], verts, off, rows, cols, ring_off,
-                                        1e-6, 0.0, np.empty((1, 12)), np.zeros((0, 3, 0))) == 0
 
 
 def test_smooth_core_vatistas_profile_and_reference():
     """Smooth core r_c = 0.1 m: a segment 2e4 long induces Γ h / (2π sqrt(h⁴ + r_c⁴)) at
     h = 0.05, 0.1, 0.3 m from its middle (Vatistas 1991, n = 2; 1e-8), and the segment and
-    grid kernels equal the NumPy reference with the same core on a random wake (1e-11)."""
+    ring-grid kernels equal the NumPy reference with the same core on a random wake
+    (1e-11)."""
     from gustenv.aero.circulation import velocity_from_segments
-    from gustenv.aero.wake import Wake, velocity_from_grids, wake_grids, wake_segments
+    from gustenv.aero._reference import wake_segments
+    from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_near_row
+    from gustenv.aero.wake import Wake
 
     rc = 0.1
     h = np.array([0.05, 0.1, 0.3])
@@ -177,7 +153,9 @@ def test_smooth_core_vatistas_profile_and_reference():
     w.gamma = rng.standard_normal((4, 3))
     targets = rng.uniform(-1, 5, (30, 3))
     ref = ring_velocity_reference(targets, _rings(w.vertices), w.gamma.reshape(-1), 1e-6, rc)
-    np.testing.assert_allclose(velocity_from_grids(targets, wake_grids([w]), 1e-6, rc=rc), ref,
-                               rtol=1e-11, atol=1e-12)
+    lab = np.zeros(30, dtype=np.int64)
+    grid = far_wake_velocity(targets, lab, pack_near_row([w]), core=1e-6, rc=rc)
+    far_wake_velocity(targets, lab, pack_far_wake([w]), core=1e-6, rc=rc, out=grid)
+    np.testing.assert_allclose(grid, ref, rtol=1e-11, atol=1e-12)
     np.testing.assert_allclose(velocity_from_segments(targets, *wake_segments([w]), 1e-6, rc=rc),
                                ref, rtol=1e-11, atol=1e-12)
