@@ -189,6 +189,16 @@ def run_tasks(fn, tasks: list, root, *, jobs: int = 1, comm=None, desc: str = "t
     return out
 
 
+def _pending(items: list, is_done, comm) -> list:
+    """The items not done yet, decided once on rank 0 and shared with every rank, so that the
+    round-robin split of :func:`run_tasks` is the same on all of them (a rank that looked
+    after another had written an output would split a shorter list)."""
+    if comm is None:
+        return [it for it in items if not is_done(it)]
+    idx = [i for i, it in enumerate(items) if not is_done(it)] if comm.Get_rank() == 0 else None
+    return [items[i] for i in comm.bcast(idx, root=0)]
+
+
 def run_stages(plan: Plan, stages=STAGES, *, jobs: int = 1, comm=None,
                progress: bool = True) -> dict:
     """Run the given stages in order; returns what each did."""
@@ -203,12 +213,12 @@ def run_stages(plan: Plan, stages=STAGES, *, jobs: int = 1, comm=None,
     root.mkdir(parents=True, exist_ok=True)
     t_start = time.perf_counter()
     if "wind" in stages:
-        todo = [w for w in plan.winds if task_status(w, root) != "done"]
+        todo = _pending(plan.winds, lambda w: task_status(w, root) == "done", comm)
         log.info("wind: %d of %d boxes to make", len(todo), len(plan.winds))
         done["wind"] = run_tasks(run_wind_task, todo, root, jobs=jobs, comm=comm,
                                  desc="wind boxes", progress=progress)
     if "les" in stages:
-        todo = [s for s in plan.les if not s.ready()]
+        todo = _pending(plan.les, lambda s: s.ready(), comm)
         log.info("les: %d of %d LES fields to make", len(todo), len(plan.les))
         done["les"] = run_tasks(_make_les, todo, root, jobs=1, comm=comm, desc="LES fields",
                                 progress=progress)
@@ -219,7 +229,7 @@ def run_stages(plan: Plan, stages=STAGES, *, jobs: int = 1, comm=None,
             raise ValueError(f"the fly stage needs the wind of {missing}: run the wind and les "
                              f"stages first")
         flights = plan.resolve_flights()
-        todo = [f for f in flights if task_status(f, root) != "done"]
+        todo = _pending(flights, lambda f: task_status(f, root) == "done", comm)
         log.info("fly: %d of %d flights to fly", len(todo), len(flights))
         if todo and (comm is None or comm.Get_size() == 1) and jobs > 1:
             log.info("warming the numba cache (%.1f s)", warm_numba(plan))
