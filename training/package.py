@@ -55,12 +55,13 @@ def main(argv=None) -> int:
         shutil.copy(run / "vecnormalize.pkl", dest / "vecnormalize.pkl")
         which = "last"
     shutil.copy(run / "config.toml", dest / "config.toml")
-    for f in ("monitor.csv",):
-        if (run / f).exists():
-            shutil.copy(run / f, dest / f)
+    for f in run.glob("*monitor.csv"):     # one per parallel training env
+        shutil.copy(f, dest / f.name)
     ev = run / "evaluations.npz"
+    best_at = None
     if ev.exists():
         e = np.load(ev)
+        best_at = int(e["timesteps"][int(np.argmax(e["results"].mean(axis=1)))])
         rows = ["timesteps,mean_return,std_return"] + [
             f"{t},{r.mean():.4f},{r.std():.4f}" for t, r in zip(e["timesteps"], e["results"])]
         (dest / "evaluations.csv").write_text("\n".join(rows) + "\n")
@@ -68,11 +69,15 @@ def main(argv=None) -> int:
         if (run / "train_summary.json").exists() else {}
     residual = json.loads((run / "residual.json").read_text()) \
         if (run / "residual.json").exists() else cfg.get("residual")
+    fidelity = cfg["task"].get("fidelity", "nonlinear")
     meta = {"algo": algo, "task": task, "label": f"{algo}" + ("-residual" if residual else ""),
             "residual": residual, "model": which, "commit": args.commit or summary.get("commit"),
             "timesteps": args.checkpoint or summary.get("timesteps"),
-            "wall_s": summary.get("wall_s_total"),
-            "command": f"python training/train.py training/configs/{task}_{algo}.toml"}
+            "best_at_timesteps": best_at if which == "best validation return" else None,
+            "fidelity": fidelity,
+            "wall_s": summary.get("wall_s_total"), "cpu_s": summary.get("cpu_s_total"),
+            "command": summary.get("command", f"python training/train.py "
+                                              f"training/configs/{task}_{algo}.toml")}
     (dest / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
     plot_learning_curve(run, dest / "learning_curve.png", title=f"{task} {algo.upper()}")
     print(f"{run} ({which} model) -> {dest}")

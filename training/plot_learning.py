@@ -2,7 +2,8 @@
 
     python training/plot_learning.py runs/HALE-VK-regular/sac [-o curve.png]
 
-Reads ``monitor.csv`` (SB3 Monitor: one row per training episode, ``r`` return, ``l`` length)
+Reads ``*monitor.csv`` (SB3 Monitor, one per parallel env: one row per training episode, ``r``
+return, ``l`` length, ``t`` wall time at its end)
 and ``evaluations.npz`` (EvalCallback: validation returns per evaluation).
 """
 
@@ -26,10 +27,12 @@ def plot_learning_curve(run: Path, png: Path, title: str = "") -> Path:
 
     run = Path(run)
     fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
-    mon = run / "monitor.csv"
-    if mon.exists():
-        data = np.genfromtxt(mon, delimiter=",", names=True, skip_header=1, usecols=(0, 1),
-                             ndmin=1)
+    parts = [np.genfromtxt(m, delimiter=",", names=True, skip_header=1, usecols=(0, 1, 2),
+                           ndmin=1) for m in sorted(run.glob("*monitor.csv"))]
+    parts = [d for d in parts if d.size]
+    if parts:     # one file per parallel env: episodes in the order they ended
+        data = np.concatenate(parts)
+        data = data[np.argsort(data["t"], kind="stable")]
         if data.size:
             steps = np.cumsum(data["l"])
             ax.plot(steps, data["r"], ".", alpha=0.5, label="training episodes (train seeds)")

@@ -11,7 +11,8 @@ statistics synced) and keeps the best model. The output folder gets ``config.tom
 Training stops at ``total_timesteps``, after ``max_wall_s`` seconds or on SIGTERM (``kill PID``:
 it saves the model and statistics first); ``--resume`` continues from the newest checkpoint. ``package.py`` copies the best model into ``training/policies``.
 
-Config sections: ``[task]`` name; ``[algo]`` name ("ppo" | "sac"), total_timesteps,
+Config sections: ``[task]`` name, fidelity ("nonlinear" default, or "linear": the task on the
+linear model, for cheap pre-training); ``[algo]`` name ("ppo" | "sac"), total_timesteps,
 max_wall_s, seed, torch_threads; ``[residual]`` base (a baseline name) and scale, or omit for
 a policy that outputs the whole action; ``[ppo]`` / ``[sac]`` SB3 keyword arguments
 (``net_arch`` and ``log_std_init`` go to ``policy_kwargs``); ``[eval]`` every, episodes;
@@ -58,8 +59,9 @@ def make_env(cfg: dict, split: str, out: Path | None, rng_seed: int = 0,
     from gustenv.benchmark import ResidualAction, SeedSchedule, get_task, make_baseline
 
     task = get_task(cfg["task"]["name"])
-    env = SeedSchedule(task.make_env(), task.seeds(split)[:n_seeds], shuffle=split == "train",
-                       rng_seed=rng_seed)
+    fidelity = cfg["task"].get("fidelity", "nonlinear")
+    env = SeedSchedule(task.make_env(fidelity=fidelity), task.seeds(split)[:n_seeds],
+                       shuffle=split == "train", rng_seed=rng_seed)
     res = cfg.get("residual")
     if res:
         base = make_baseline(res["base"], task, res.get("gains"))
@@ -78,7 +80,11 @@ def _latest_checkpoint(folder: Path):
     return max(found)[1] if found else None
 
 
-def build(cfg: dict, out: Path, resume: bool):
+def _env_factory(cfg, monitor: Path, rng_seed: int, append: bool):
+    return lambda: make_env(cfg, "train", monitor, rng_seed, append=append)
+
+
+def build(cfg: dict, out: Path, resume: bool, init_from: Path | None = None):
     import torch
     from stable_baselines3 import PPO, SAC
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
@@ -86,8 +92,10 @@ def build(cfg: dict, out: Path, resume: bool):
     algo = cfg["algo"]
     torch.set_num_threads(int(algo.get("torch_threads", 1)))
     seed = int(algo.get("seed", 0))
-    venv = DummyVecEnv([lambda: make_env(cfg, "train", out / "monitor.csv", seed,
-                                         append=resume)])
+    n_envs = int(algo.get("n_envs", 1))
+    venv = DummyVecEnv([_env_factory(cfg, out / ("monitor.csv" if i == 0 else
+                                                 f"monitor_{i}.monitor.csv"), seed + i, resume)
+                        for i in range(n_envs)])
     n_eval = int(cfg.get("eval", {}).get("episodes", 2))
     eval_venv = DummyVecEnv([lambda: make_env(cfg, "validation", None, n_seeds=n_eval)])
     cls = {"ppo": PPO, "sac": SAC}[algo["name"]]
@@ -101,6 +109,12 @@ def build(cfg: dict, out: Path, resume: bool):
         if algo["name"] == "sac" and buf.exists():
             model.load_replay_buffer(buf)
         print(f"resumed from {ckpt} ({model.num_timesteps} steps)")
+    elif init_from is not None:     # fine-tune a trained policy (e.g. linear -> nonlinear)
+        venv = VecNormalize.load(str(init_from / "vecnormalize.pkl"), venv)
+        venv.training = True
+        model = cls.load(init_from / "model.zip", env=venv, device="cpu",
+                         **_overridable(cfg, algo["name"]))
+        print(f"initialised from {init_from} ({model.num_timesteps} steps before)")
     else:
         venv = VecNormalize(venv, norm_obs=True, norm_reward=True, gamma=float(
             cfg.get(algo["name"], {}).get("gamma", 0.99)))
@@ -112,6 +126,13 @@ def build(cfg: dict, out: Path, resume: bool):
     return model, venv, eval_venv
 
 
+def _overridable(cfg: dict, algo: str) -> dict:
+    """The config's SB3 arguments that a loaded model may take anew (not the network)."""
+    kw = {k: v for k, v in cfg.get(algo, {}).items() if k not in POLICY_KW}
+    kw.pop("buffer_size", None)
+    return kw
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("config")
@@ -119,6 +140,9 @@ def main(argv=None) -> int:
     p.add_argument("--resume", action="store_true", help="continue from the newest checkpoint")
     p.add_argument("--timesteps", type=int, default=None, help="override total_timesteps")
     p.add_argument("--max-wall-s", type=float, default=None, help="override max_wall_s")
+    p.add_argument("--init-from", default=None,
+                   help="start from the model.zip + vecnormalize.pkl of this run or policy "
+                   "folder (fine-tuning, e.g. a linear-env pre-training on the nonlinear env)")
     args = p.parse_args(argv)
     try:
         from stable_baselines3.common.callbacks import (BaseCallback, CallbackList,
@@ -143,12 +167,13 @@ def main(argv=None) -> int:
         else:
             res["gains"] = make_baseline(res["base"], cfg["task"]["name"]).gains
         frozen.write_text(json.dumps(res, indent=2))
-    model, venv, eval_venv = build(cfg, out, args.resume)
+    model, venv, eval_venv = build(cfg, out, args.resume,
+                                   Path(args.init_from) if args.init_from else None)
     model.set_logger(configure(str(out), ["csv"]))
     total = int(args.timesteps or algo.get("total_timesteps", 50_000))
     max_wall = float(args.max_wall_s or algo.get("max_wall_s", 3600.0))
     ev = cfg.get("eval", {})
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
 
     stop = []
     signal.signal(signal.SIGTERM, lambda *_: stop.append(True))   # kill PID: save, then exit
@@ -182,13 +207,17 @@ def main(argv=None) -> int:
     wall = time.perf_counter() - t0
     model.save(out / "model.zip")
     venv.save(str(out / "vecnormalize.pkl"))
+    cpu = time.process_time() - c0
     summary = {"timesteps": int(model.num_timesteps), "wall_s_this_run": wall,
-               "commit": commit,
+               "cpu_s_this_run": cpu, "commit": commit,
+               "command": "python training/train.py " + " ".join(argv or sys.argv[1:]),
                "steps_per_s": (model.num_timesteps - start) / wall}
     old = out / "train_summary.json"
     if args.resume and old.exists():
         summary["wall_s_before"] = json.loads(old.read_text()).get("wall_s_total", 0.0)
+        summary["cpu_s_before"] = json.loads(old.read_text()).get("cpu_s_total", 0.0)
     summary["wall_s_total"] = summary.get("wall_s_before", 0.0) + wall
+    summary["cpu_s_total"] = summary.get("cpu_s_before", 0.0) + cpu
     old.write_text(json.dumps(summary, indent=2))
     from plot_learning import plot_learning_curve
 

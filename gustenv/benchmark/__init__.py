@@ -11,11 +11,13 @@ from gustenv.benchmark.cli import add_benchmark_command
 from gustenv.benchmark.leaderboard import fly_episode, run_benchmark
 from gustenv.benchmark.metrics import (METRICS, EpisodeHistory, change_pct, episode_metrics,
                                        summarise)
-from gustenv.benchmark.policies import (BASELINES, PolicyController, ResidualAction,
-                                        SeedSchedule, make_baseline, resolve_controller)
+from gustenv.benchmark.policies import (BASELINES, LQGBaseline, PolicyController,
+                                        ResidualAction, SeedSchedule, make_baseline,
+                                        resolve_controller)
 from gustenv.benchmark.tasks import SPLITS, TASKS, Task, get_task, tuned_gains
 
 __all__ = ["Task", "TASKS", "SPLITS", "get_task", "tuned_gains", "BASELINES", "SeedSchedule",
-           "ResidualAction", "PolicyController", "make_baseline", "resolve_controller",
+           "ResidualAction", "PolicyController", "LQGBaseline", "make_baseline",
+           "resolve_controller",
            "run_benchmark", "fly_episode", "add_benchmark_command", "METRICS", "EpisodeHistory",
            "episode_metrics", "summarise", "change_pct"]

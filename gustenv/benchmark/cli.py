@@ -23,6 +23,8 @@ def _cmd_benchmark(args) -> int:
                          duration=args.duration, output_dir=args.output,
                          progress=not args.quiet, workers=args.workers,
                          fly_only=args.fly_only,
+                         env_overrides={"fidelity": args.fidelity}
+                         if args.fidelity != "nonlinear" else None,
                          command="gustenv " + " ".join(shlex.quote(a) for a in sys.argv[1:]))
     if args.fly_only:
         print(f"flew the episodes into {args.output}/episodes")
@@ -53,6 +55,9 @@ def add_benchmark_command(subparsers):
     p.add_argument("--seeds", default=None, help="comma-separated seeds (default the task's "
                    "test seeds)")
     p.add_argument("--duration", type=float, default=None, help="episode length [s]")
+    p.add_argument("--fidelity", choices=("nonlinear", "linear"), default="nonlinear",
+                   help="fly the nonlinear env (the protocol) or its linear model (cheap "
+                   "checks)")
     p.add_argument("-o", "--output", default="leaderboard", help="output folder")
     p.add_argument("--workers", type=int, default=1,
                    help="processes flying episodes in parallel (default 1)")

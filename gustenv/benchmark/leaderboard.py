@@ -229,7 +229,7 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
     bar.close()
     env.close()
     rows = _rows(resolved, per_episode, seeds)
-    _write(out, task, rows, per_episode, seeds, env.duration, command)
+    _write(out, task, rows, per_episode, seeds, env.duration, command, overrides)
     plot_histories(histories, out / "oop_histories.png", task.name)
     plot_psd(histories, out / "load_psd.png", task.name)
     plot_actuators(histories, out / "actuator_use.png", task.name)
@@ -268,7 +268,8 @@ def _fmt(v, half=None, digits=1) -> str:
     return s + (f" ± {half:.{digits}f}" if half is not None else "")
 
 
-def _write(out: Path, task, rows, per_episode, seeds, duration, command) -> None:
+def _write(out: Path, task, rows, per_episode, seeds, duration, command,
+           overrides=None) -> None:
     keys = list(rows[0])
     with open(out / "leaderboard.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
@@ -283,7 +284,8 @@ def _write(out: Path, task, rows, per_episode, seeds, duration, command) -> None
              f"{task.description}. {len(seeds)} episode(s) of {duration:g} s, seeds "
              f"{', '.join(map(str, seeds))}; agent step {task.control_dt:g} s. Mean ± 95 % "
              f"interval (Student t) over the episodes; % change against open loop (`none`) on "
-             f"the same seeds. Loads are root moments minus trim, both wings pooled [N m].", "",
+             f"the same seeds. Loads are root moments minus trim, both wings pooled [N m]."
+             + (f" Env overrides: {overrides}." if overrides else ""), "",
              f"Commit `{git_commit()}`" + (f"; command: `{command}`" if command else ""), "",
              "| controller | OOP RMS [N m] | Δ OOP RMS | OOP peak [N m] | Δ peak | torsion RMS "
              "[N m] | Δ torsion | IP RMS [N m] | aileron RMS [deg] | aileron rate RMS [deg/s] "

@@ -2,7 +2,9 @@
 wrappers that training and evaluation share (seed schedules, residual actions).
 
 A controller is a callable ``controller(env, obs) -> action`` on the unwrapped
-:class:`~gustenv.envs.HALEEnv` (as in :mod:`gustenv.envs.controllers`).
+:class:`~gustenv.envs.HALEEnv` (as in :mod:`gustenv.envs.controllers`). Baselines
+(:data:`BASELINES`): the classical laws of :mod:`gustenv.envs.controllers` and ``"lqg"``
+(:class:`LQGBaseline`, designed on the linear model).
 
 A policy folder (``training/policies/<task>/<algo>/``) holds ``model.zip`` (Stable-Baselines3),
 ``vecnormalize.pkl`` (the observation statistics it was trained with), ``config.toml`` and
@@ -23,10 +25,10 @@ import numpy as np
 
 from gustenv.benchmark.tasks import get_task, tuned_gains
 
-__all__ = ["SeedSchedule", "ResidualAction", "PolicyController", "make_baseline",
+__all__ = ["SeedSchedule", "ResidualAction", "PolicyController", "LQGBaseline", "make_baseline",
            "resolve_controller", "BASELINES", "POLICY_FILES"]
 
-BASELINES = ("none", "pitch_damper", "load_feedback", "preview")
+BASELINES = ("none", "pitch_damper", "load_feedback", "preview", "lqg")
 POLICY_FILES = ("model.zip", "vecnormalize.pkl", "meta.json")
 
 
@@ -85,6 +87,44 @@ def combine(base_action, agent_action, scale: float) -> np.ndarray:
                    -1.0, 1.0).astype(np.float32)
 
 
+class LQGBaseline:
+    """The LQG regulator :class:`gustenv.linear.control.LQGController` as a baseline: designed
+    at its first call on the linear model of the env's aircraft and trim (``env.linear`` on
+    the linear env, else :func:`gustenv.linear.linearise` with the env's flight condition,
+    from the disk cache when built before), redesigned when the env changes.
+
+    Parameters
+    ----------
+    effort : float
+        rho, the weight of ``(u / authority)^2`` in the regulator's cost.
+    gust_sigma : float
+        Process noise of every gust input of the estimator [m/s].
+    """
+
+    name = "lqg"
+
+    def __init__(self, effort: float = 1.0, gust_sigma: float = 0.5):
+        if not (np.isfinite(effort) and effort > 0 and np.isfinite(gust_sigma) and
+                gust_sigma > 0):
+            raise ValueError(f"lqg effort and gust_sigma must be finite and > 0; got effort "
+                             f"{effort}, gust_sigma {gust_sigma}")
+        self.effort, self.gust_sigma = float(effort), float(gust_sigma)
+        self._env = self._ctrl = None
+
+    def __call__(self, env, obs) -> np.ndarray:
+        if self._ctrl is None or self._env is not env:
+            from gustenv.linear import linearise
+            from gustenv.linear.control import LQGController
+
+            model = getattr(env, "linear", None) or linearise(
+                env.model, airspeed=env.airspeed, dt=env.dt, wake_panels=env.wake_panels,
+                trim_result=env.trim, cache_dir=env.cache_dir)
+            self._ctrl = LQGController(model, env.authority, effort=self.effort,
+                                       gust_sigma=self.gust_sigma)
+            self._env = env
+        return self._ctrl(env, obs)
+
+
 def make_baseline(name: str, task=None, gains: dict | None = None):
     """A baseline controller by name with ``gains``, else ``task``'s tuned gains, else the
     class defaults; the gains used are in its ``gains`` attribute."""
@@ -96,9 +136,9 @@ def make_baseline(name: str, task=None, gains: dict | None = None):
         raise ValueError(f"unknown baseline {name!r}; valid: {list(BASELINES)}")
     if gains is None:
         gains = tuned_gains(task, name) if task is not None and name != "none" else {}
-    ctrl = make_controller(name, **gains)
-    defaults = {k: p.default for k, p in
-                inspect.signature(CONTROLLERS[name].__init__).parameters.items()
+    cls = LQGBaseline if name == "lqg" else CONTROLLERS[name]
+    ctrl = LQGBaseline(**gains) if name == "lqg" else make_controller(name, **gains)
+    defaults = {k: p.default for k, p in inspect.signature(cls.__init__).parameters.items()
                 if p.default is not inspect.Parameter.empty}
     ctrl.gains = {**defaults, **gains}
     return ctrl
