@@ -14,7 +14,8 @@ it saves the model and statistics first); ``--resume`` continues from the newest
 Config sections: ``[task]`` name, fidelity ("nonlinear" default, or "linear": the task on the
 linear model, for cheap pre-training); ``[algo]`` name ("ppo" | "sac"), total_timesteps,
 max_wall_s, seed, torch_threads; ``[residual]`` base (a baseline name) and scale, or omit for
-a policy that outputs the whole action; ``[ppo]`` / ``[sac]`` SB3 keyword arguments
+a policy that outputs the whole action; ``[env]`` extra ``HALEEnv`` keyword arguments of the
+training and validation envs (e.g. ``reward_weights``); ``[ppo]`` / ``[sac]`` SB3 keyword arguments
 (``net_arch`` and ``log_std_init`` go to ``policy_kwargs``); ``[eval]`` every, episodes;
 ``[output]`` directory, checkpoint_every.
 """
@@ -31,7 +32,7 @@ import time
 import tomllib
 from pathlib import Path
 
-SECTIONS = {"task", "algo", "residual", "ppo", "sac", "eval", "output"}
+SECTIONS = {"task", "algo", "residual", "env", "ppo", "sac", "eval", "output"}
 POLICY_KW = ("net_arch", "log_std_init")
 
 
@@ -60,7 +61,8 @@ def make_env(cfg: dict, split: str, out: Path | None, rng_seed: int = 0,
 
     task = get_task(cfg["task"]["name"])
     fidelity = cfg["task"].get("fidelity", "nonlinear")
-    env = SeedSchedule(task.make_env(fidelity=fidelity), task.seeds(split)[:n_seeds],
+    env = SeedSchedule(task.make_env(fidelity=fidelity, **cfg.get("env", {})),
+                       task.seeds(split)[:n_seeds],
                        shuffle=split == "train", rng_seed=rng_seed)
     res = cfg.get("residual")
     if res:
@@ -198,7 +200,7 @@ def main(argv=None) -> int:
                      log_path=str(out), deterministic=True, callback_on_new_best=SaveStats()),
         WallClock(),
     ])
-    start = model.num_timesteps
+    start = model.num_timesteps if args.resume else 0     # learn() restarts the count
     from gustenv.benchmark.leaderboard import git_commit
 
     commit = git_commit()
