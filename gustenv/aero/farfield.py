@@ -1,6 +1,8 @@
-"""The far wake's induced velocity: a row hierarchy by distance, in double or single precision.
+"""Induced velocity of packed ring grids: a row hierarchy by distance, in double or single.
 
-The far wake (every wake's vertex rows ≥ 1, fixed in G during a time step) acts on the
+One packed ring-grid type (:class:`FarWake`) and one evaluator (:func:`far_wake_velocity`)
+serve every grid of a solve. The far wake (every wake's vertex rows ≥ 1, fixed in G during a
+time step) acts on the
 collocation and force points of the lattice once per step, N_target × N_wake-segment pairs:
 the costliest part of a UVLM step. Two economies, both optional:
 
@@ -14,11 +16,6 @@ f is chosen per target block and per wake, doubling up to :data:`MAX_MERGE` as t
 recede: near rows stay exact, distant ones are merged 2, 4, 8 at a time. θ = 0 evaluates
 every row (the exact far wake).
 
-Why not reuse the wake's influence from the previous step? Between steps every old row keeps
-its circulation and only convects, but relative to the aircraft it moves by one row (U Δt,
-0.25 m on the HALE) and the targets deform with the beam, so the per-row influence changes by
-O(U Δt / d) each step; a row hierarchy gets the same saving without a drift to control.
-
 *Single precision* (``precision="single"``). The target − vertex differences are formed in
 double and rounded to float32 (so they carry float32's relative precision of the distance,
 not of the coordinates: the aircraft flies kilometres from the origin of G, and a target at
@@ -28,8 +25,10 @@ register, reciprocal estimates) and each wake's sum at a block is added to float
 relative error, far below the discretisation; ~1.7× faster on this project's reference core
 (AMD znver1).
 
-With θ = 0 and double precision the result equals
-:func:`gustenv.aero.wake.velocity_from_grids` of the ``"far"`` packing to round-off.
+With θ = 0 and double precision the evaluation is exact (the Biot–Savart sum of every
+segment). The same kernel evaluates every ring grid of a solve: the far wake
+(:func:`pack_far_wake`), the first wake row (:func:`pack_near_row`, exact) and the bound rings
+(:func:`pack_lattice`).
 """
 
 from __future__ import annotations
@@ -40,16 +39,16 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
-__all__ = ["FarWake", "pack_far_wake", "pack_ring_grids", "pack_lattice", "lattice_layout",
-           "far_wake_velocity", "MAX_MERGE", "PRECISIONS"]
+from gustenv.aero._kernels import BLOCK, accumulate_segments
+from gustenv.aero.numerics import PRECISIONS
+
+__all__ = ["FarWake", "pack_far_wake", "pack_near_row", "pack_ring_grids", "pack_lattice", "lattice_layout",
+           "far_wake_velocity", "MAX_MERGE"]
 
 #: Most ring rows merged into one.
 MAX_MERGE = 16
 
-#: Precision names -> the dtype of the segment evaluation.
-PRECISIONS = {"double": np.float64, "single": np.float32}
 
-_BLOCK = 16
 _OPTS = dict(cache=True, fastmath=True, error_model="numpy")
 _ZERO = np.zeros(1)              # the appended 0 of the circulation source
 
@@ -115,10 +114,23 @@ def _grid_layout(shapes: tuple) -> dict:
 
 
 def pack_far_wake(wakes) -> FarWake:
-    """Pack the wakes (sequence of :class:`~gustenv.aero.wake.Wake`); those with no rows are
-    left out."""
+    """Pack the wakes (sequence of :class:`~gustenv.aero.wake.Wake`) for their far part (ring
+    rows ≥ 1 and the spanwise segment between rows 0 and 1); those with no rows are left
+    out."""
     live = [w for w in wakes if w.rows > 0]
     return pack_ring_grids([w.vertices for w in live], [w.gamma for w in live])
+
+
+def pack_near_row(wakes) -> FarWake:
+    """Pack the first ring row of every wake with rows (vertex rows 0–1, row 0 on the
+    trailing-edge ring line): its spanwise segment on the trailing-edge line and its two
+    chordwise sides, behind an unevaluated zero row and continued by its own circulation (the
+    spanwise segment on vertex row 1 is :func:`pack_far_wake`'s). Near + far = the whole
+    wake."""
+    live = [w for w in wakes if w.rows > 0]
+    return pack_ring_grids([np.concatenate([w.vertices[:1], w.vertices[:2]]) for w in live],
+                           [np.concatenate([np.zeros((1, w.n)), w.gamma[:1]]) for w in live],
+                           [w.gamma[0] for w in live])
 
 
 @lru_cache(maxsize=64)
@@ -149,7 +161,7 @@ def pack_lattice(geometry, gamma) -> FarWake:
     """The bound rings of a lattice (``geometry``, circulations ``gamma`` (nb,) [m²/s]) as
     ring grids for :func:`far_wake_velocity`: per surface, its ring vertices behind an
     unevaluated zero row, closed on the trailing-edge ring line (``−Γ_TE``; the first wake
-    row, :func:`gustenv.aero.nearfield.pack_near`, carries ``+Γ_wake,0`` there). With the
+    row, :func:`pack_near_row`, carries ``+Γ_wake,0`` there). With the
     far-wake kernel the bound velocity at all solve targets costs one blocked (optionally
     merged and float32) pass. One gather with the cached :func:`lattice_layout`."""
     lay = lattice_layout(geometry.shapes)
@@ -272,51 +284,6 @@ def _partition(k, q0, tlo, thi, blo, bhi, bln, theta, fmax, rr):
     return m
 
 
-@njit(inline="always", **_OPTS)
-def _pair(R, a, b, j, g, cut, core, zero):
-    """Biot–Savart of segment a -> b (circulation g / 4π) at lane j of a block, in R's dtype:
-    (k, cx, cy, cz, c2) with velocity k c, c = r1 × r2, c2 = |c|²; zero inside the cut-off
-    (cut = core² l²)."""
-    cx = R[a, 1, j] * R[b, 2, j] - R[a, 2, j] * R[b, 1, j]
-    cy = R[a, 2, j] * R[b, 0, j] - R[a, 0, j] * R[b, 2, j]
-    cz = R[a, 0, j] * R[b, 1, j] - R[a, 1, j] * R[b, 0, j]
-    c2 = cx * cx + cy * cy + cz * cz
-    n1 = R[a, 3, j]
-    n2 = R[b, 3, j]
-    nn = n1 * n2
-    den = nn * (nn + R[a, 0, j] * R[b, 0, j] + R[a, 1, j] * R[b, 1, j]
-                + R[a, 2, j] * R[b, 2, j])
-    ok = (c2 > cut) & (min(n1, n2) > core)
-    k = g * (n1 + n2) / den if ok else zero
-    return k, cx, cy, cz, c2
-
-
-@njit(inline="always", **_OPTS)
-def _segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
-    """Accumulate the segments a -> a + step, a in [a0, a1) (circulation ga[a], cut-off
-    la[a] = core² l², smooth core lr[a] = rc⁴ l⁴), at one block of targets; all arithmetic in
-    R's dtype. The smooth core takes its own loop so the plain one vectorises."""
-    for a in range(a0, a1):
-        g = ga[a]
-        if g == zero:
-            continue
-        g = g * i4p
-        if rc4 > 0.0:
-            sm = lr[a]
-            for j in range(_BLOCK):
-                k, cx, cy, cz, c2 = _pair(R, a, a + step, j, g, la[a], core, zero)
-                k = k * c2 / np.sqrt(c2 * c2 + sm)
-                ux[j] += k * cx
-                uy[j] += k * cy
-                uz[j] += k * cz
-        else:
-            for j in range(_BLOCK):
-                k, cx, cy, cz, c2 = _pair(R, a, a + step, j, g, la[a], core, zero)
-                ux[j] += k * cx
-                uy[j] += k * cy
-                uz[j] += k * cz
-
-
 @njit(**_OPTS)
 def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, tail, toff, verts, core2, rc4, mean,
                  gsp, gch, lsp, lch, rsp, rch):
@@ -418,9 +385,9 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
     zero = consts[2]
     core2 = core * core
     nw = rows.shape[0]
-    sx = np.empty(_BLOCK)
-    sy = np.empty(_BLOCK)
-    sz = np.empty(_BLOCK)
+    sx = np.empty(BLOCK)
+    sy = np.empty(BLOCK)
+    sz = np.empty(BLOCK)
     tlo = np.empty(3)
     thi = np.empty(3)
     kmax = 1
@@ -430,17 +397,17 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
         kmax = max(kmax, rows[w])
         nmax = max(nmax, cols[w])
         nloc = max(nloc, (rows[w] + 1) * (cols[w] + 1))
-    R = np.empty((nloc, 4, _BLOCK), dtype=dt)
+    R = np.empty((nloc, 4, BLOCK), dtype=dt)
     gsp = np.zeros((nw, nloc), dtype=dt)
     gch = np.zeros((nw, nloc), dtype=dt)
     lsp = np.zeros((nw, nloc), dtype=dt)
     lch = np.zeros((nw, nloc), dtype=dt)
     rsp = np.zeros((nw, nloc), dtype=dt)
     rch = np.zeros((nw, nloc), dtype=dt)
-    tp = np.empty((3, _BLOCK))
-    ux = np.empty(_BLOCK, dtype=dt)
-    uy = np.empty(_BLOCK, dtype=dt)
-    uz = np.empty(_BLOCK, dtype=dt)
+    tp = np.empty((3, BLOCK))
+    ux = np.empty(BLOCK, dtype=dt)
+    uy = np.empty(BLOCK, dtype=dt)
+    uz = np.empty(BLOCK, dtype=dt)
     rr = np.empty(kmax + 1, dtype=np.int64)
     last = np.full((nw, kmax + 1), -1, dtype=np.int64)     # partition of the coarse grids
     last_m = np.full(nw, -1, dtype=np.int64)
@@ -455,12 +422,12 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
     _run_boxes(rows, row_off, row_lo, row_hi, row_len, nl, blo, bhi, bln)
     evaluated = 0
     for grp in range(group_off.shape[0] - 1):
-        for t0 in range(group_off[grp], group_off[grp + 1], _BLOCK):
-            nb = min(_BLOCK, group_off[grp + 1] - t0)
+        for t0 in range(group_off[grp], group_off[grp + 1], BLOCK):
+            nb = min(BLOCK, group_off[grp + 1] - t0)
             for c in range(3):
                 tlo[c] = np.inf
                 thi[c] = -np.inf
-            for j in range(_BLOCK):
+            for j in range(BLOCK):
                 t = order[t0 + j] if j < nb else order[t0]
                 for c in range(3):
                     tp[c, j] = targets[t, c]
@@ -491,7 +458,7 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
                         vx = verts[0, v]
                         vy = verts[1, v]
                         vz = verts[2, v]
-                        for jj in range(_BLOCK):        # differences in double, then rounded
+                        for jj in range(BLOCK):        # differences in double, then rounded
                             x = tp[0, jj] - vx
                             y = tp[1, jj] - vy
                             z = tp[2, jj] - vz
@@ -505,11 +472,11 @@ def _far_wake_kernel(targets, groups, verts, off, rows, cols, gamma, goff, tail,
                 ux[:] = zero
                 uy[:] = zero
                 uz[:] = zero
-                _segments(R, 0, (m + 1) * st - 1, 1, gsp[w], lsp[w], rsp[w], rc4,
-                          zero, i4p, core_t, ux, uy, uz)
-                _segments(R, 0, m * st, st, gch[w], lch[w], rch[w], rc4, zero, i4p,
-                          core_t, ux, uy, uz)
-                for j in range(_BLOCK):
+                accumulate_segments(R, 0, (m + 1) * st - 1, 1, gsp[w], lsp[w], rsp[w], rc4,
+                                    zero, i4p, core_t, ux, uy, uz)
+                accumulate_segments(R, 0, m * st, st, gch[w], lch[w], rch[w], rc4, zero, i4p,
+                                    core_t, ux, uy, uz)
+                for j in range(BLOCK):
                     sx[j] += ux[j]
                     sy[j] += uy[j]
                     sz[j] += uz[j]
