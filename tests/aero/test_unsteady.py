@@ -4,9 +4,9 @@ harmonic responses). The 2D limit is a wing of span 1e4 chords with one spanwise
 import numpy as np
 import pytest
 
-from gustenv.aero import UVLM, Lattice, SurfaceGrid
+from gustenv.aero import UVLM, Lattice
 
-from aero_helpers import rectangular_wing, uniform_flow
+from aero_helpers import harmonic_2d, rectangular_wing, uniform_flow
 
 SPAN = 1e4
 
@@ -70,28 +70,10 @@ def test_kussner_gust_end_of_penetration():
 
 
 def _plunge(k, m, periods):
-    b, u = 0.5, 1.0
-    omega, h0, dt = k * u / b, 0.01 * b, 1.0 / (m * u)
-    base = rectangular_wing(SPAN, 1.0, m, 1)
-
-    def lattice(t):  # h (down) = h0 (1 - cos ωt): starts at rest
-        verts = base.vertices.copy()
-        verts[..., 2] -= h0 * (1 - np.cos(omega * t))
-        vel = np.zeros_like(verts)
-        vel[..., 2] = -h0 * omega * np.sin(omega * t)
-        return Lattice([SurfaceGrid("wing", verts, vel)])
-
-    solver = UVLM(lattice(0.0), dt=dt, background=uniform_flow([u, 0, 0]))
-    solver.initialise(mode="impulsive")
-    period = 2 * np.pi / omega
-    n_steps = int(np.ceil(periods * period / dt))
-    t = dt * np.arange(1, n_steps + 1)
-    cl = np.array([solver.step(lattice(tn)).force[2] for tn in t]) / (0.5 * 1.225 * SPAN)
-    last = t >= t[-1] - period
-    basis = np.stack([np.cos(omega * t[last]), np.sin(omega * t[last]),
-                      np.ones(last.sum()), t[last] - t[-1]], axis=1)
-    a, bb = np.linalg.lstsq(basis, cl[last], rcond=None)[0][:2]
-    return (a - 1j * bb) / (-h0 / b)      # h = Re(-h0 e^{iωt}) + h0
+    """Plunge lift coefficient per h/b (h down) from a harmonic fit (aero_helpers.harmonic_2d):
+    lift per unit span per unit plunge times b / (½ ρ U² c), b = 0.5, ρ = 1.225, U = c = 1."""
+    lift, _ = harmonic_2d(k, m, periods, plunge=0.005, span=SPAN)
+    return lift * 0.5 / (0.5 * 1.225)
 
 
 @pytest.mark.parametrize("k, m, periods, magnitude, phase_deg",
