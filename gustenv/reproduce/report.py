@@ -171,53 +171,38 @@ def analyse(plan) -> dict:
         head += [f"{name}_{k}_Nm" for k in ("mean", "std", "min", "max")]
     out["loads"] = _write_csv(tables / "loads.csv", head, rows)
     rows = []
-    for a in plan.aircraft:
-        for s in SOURCES:
-            for case in TI_ORDER:
-                runs = res.select(a, s, case)
-                if not runs:
-                    continue
-                for b in ("OOP", "IP"):
-                    env = pooled_envelope(runs, "torsion", b)
-                    et, eb = envelope_extents(env)
-                    rows.append([a, s, case, b, len(runs), env.area, et, eb])
+    for a, s, case, runs in _groups(plan, res):
+        for b in ("OOP", "IP"):
+            env = pooled_envelope(runs, "torsion", b)
+            et, eb = envelope_extents(env)
+            rows.append([a, s, case, b, len(runs), env.area, et, eb])
     out["envelopes"] = _write_csv(tables / "envelopes.csv", [
         "aircraft", "source", "case", "load_vs_torsion", "flights_pooled", "area_N2m2",
         "torsion_extent_Nm", "load_extent_Nm"], rows)
     rows = []
-    for a in plan.aircraft:
-        for s in SOURCES:
-            for case in TI_ORDER:
-                runs = res.select(a, s, case)
-                if not runs:
-                    continue
-                pu = dimensional_increment_pdf([incident_speed(r) for r in runs], threshold=0.1)
-                pm = dimensional_increment_pdf([r.load("OOP") for r in runs], threshold=7.5)
-                rows.append([a, s, case, len(runs), pu["std"], pu["kurtosis"], pu["tail"],
-                             pu["tail_gaussian"], pm["std"], pm["kurtosis"], pm["tail"],
-                             pm["tail_gaussian"]])
+    for a, s, case, runs in _groups(plan, res):
+        pu = dimensional_increment_pdf([incident_speed(r) for r in runs], threshold=0.1)
+        pm = dimensional_increment_pdf([r.load("OOP") for r in runs], threshold=7.5)
+        rows.append([a, s, case, len(runs), pu["std"], pu["kurtosis"], pu["tail"],
+                     pu["tail_gaussian"], pm["std"], pm["kurtosis"], pm["tail"],
+                     pm["tail_gaussian"]])
     out["pdf_tails"] = _write_csv(tables / "pdf_tails.csv", [
         "aircraft", "source", "case", "flights", "dU_std_m_s", "dU_kurtosis",
         "P_abs_dU_gt_0.1", "P_gauss_dU_gt_0.1", "dOOP_std_Nm", "dOOP_kurtosis",
         "P_abs_dOOP_gt_7.5", "P_gauss_dOOP_gt_7.5"], rows)
     rows = []
-    for a in plan.aircraft:
-        for s in SOURCES:
-            for case in TI_ORDER:
-                runs = [r for r in res.select(a, s, case) if r.t[-1] >= 4.0]
-                if not runs:
-                    continue
-                for name in LOADS:
-                    f, p = mean_psd(runs, name)
-                    row = [a, s, case, name]
-                    for band in ((0.25, 0.6), (0.8, 2.0), (3.2, 4.6)):
-                        row += list(psd_peak(f, p, band))
-                    for band in ((0.03, 1.0), (0.1, 3.0), (1.0, 5.0)):
-                        try:
-                            row.append(band_power(f, p, band))
-                        except ValueError:
-                            row.append(float("nan"))
-                    rows.append(row)
+    for a, s, case, runs in _groups(plan, res, min_duration=4.0):
+        for name in LOADS:
+            f, p = mean_psd(runs, name)
+            row = [a, s, case, name]
+            for band in ((0.25, 0.6), (0.8, 2.0), (3.2, 4.6)):
+                row += list(psd_peak(f, p, band))
+            for band in ((0.03, 1.0), (0.1, 3.0), (1.0, 5.0)):
+                try:
+                    row.append(band_power(f, p, band))
+                except ValueError:
+                    row.append(float("nan"))
+            rows.append(row)
     out["psd_peaks"] = _write_csv(tables / "psd_peaks.csv", [
         "aircraft", "source", "case", "load", "peak_0.25-0.6_Hz", "prominence_0.25-0.6",
         "peak_0.8-2_Hz", "prominence_0.8-2", "peak_3.2-4.6_Hz", "prominence_3.2-4.6",
@@ -236,6 +221,17 @@ def analyse(plan) -> dict:
 def _cell(text) -> str:
     """Text safe inside a markdown table cell (``|`` escaped)."""
     return str(text).replace("|", "\\|")
+
+
+def _groups(plan, res, min_duration: float = 0.0):
+    """(aircraft, source, turbulence case, runs) for every group that has flights, the runs
+    that lasted at least ``min_duration`` [s]."""
+    for a in plan.aircraft:
+        for s in SOURCES:
+            for case in TI_ORDER:
+                runs = [r for r in res.select(a, s, case) if r.t[-1] >= min_duration]
+                if runs:
+                    yield a, s, case, runs
 
 
 def _les_resolution(st) -> str:
