@@ -14,7 +14,8 @@ it saves the model and statistics first); ``--resume`` continues from the newest
 Config sections: ``[task]`` name, fidelity ("nonlinear" default, or "linear": the task on the
 linear model, for cheap pre-training); ``[algo]`` name ("ppo" | "sac"), total_timesteps,
 max_wall_s, seed, torch_threads; ``[residual]`` base (a baseline name) and scale, or omit for
-a policy that outputs the whole action; ``[env]`` extra ``HALEEnv`` keyword arguments of the
+a policy that outputs the whole action; ``[history]`` entries (observation names or groups),
+length, stride: past samples appended to the policy's input (``ObservationHistory``); ``[env]`` extra ``HALEEnv`` keyword arguments of the
 training and validation envs (e.g. ``reward_weights``); ``[ppo]`` / ``[sac]`` SB3 keyword arguments
 (``net_arch`` and ``log_std_init`` go to ``policy_kwargs``); ``[eval]`` every, episodes;
 ``[output]`` directory, checkpoint_every.
@@ -32,7 +33,7 @@ import time
 import tomllib
 from pathlib import Path
 
-SECTIONS = {"task", "algo", "residual", "env", "ppo", "sac", "eval", "output"}
+SECTIONS = {"task", "algo", "residual", "history", "env", "ppo", "sac", "eval", "output"}
 POLICY_KW = ("net_arch", "log_std_init")
 
 
@@ -57,7 +58,8 @@ def make_env(cfg: dict, split: str, out: Path | None, rng_seed: int = 0,
     evaluation flies the same validation set."""
     from stable_baselines3.common.monitor import Monitor
 
-    from gustenv.benchmark import ResidualAction, SeedSchedule, get_task, make_baseline
+    from gustenv.benchmark import (ObservationHistory, ResidualAction, SeedSchedule, get_task,
+                                   make_baseline)
 
     task = get_task(cfg["task"]["name"])
     fidelity = cfg["task"].get("fidelity", "nonlinear")
@@ -68,6 +70,10 @@ def make_env(cfg: dict, split: str, out: Path | None, rng_seed: int = 0,
     if res:
         base = make_baseline(res["base"], task, res.get("gains"))
         env = ResidualAction(env, base, float(res["scale"]))
+    hist = cfg.get("history")
+    if hist:
+        env = ObservationHistory(env, hist["entries"], int(hist["length"]),
+                                 int(hist.get("stride", 1)))
     return Monitor(env, str(out) if out else None,
                    info_keywords=("termination_reason", "truncation_reason"),
                    override_existing=not append)

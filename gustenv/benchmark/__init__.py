@@ -8,6 +8,7 @@ Sits on :mod:`gustenv.envs`.
 """
 
 from gustenv.benchmark.cli import add_benchmark_command
+from gustenv.benchmark.history import HistoryBuffer, ObservationHistory, history_index
 from gustenv.benchmark.leaderboard import fly_episode, run_benchmark
 from gustenv.benchmark.metrics import (METRICS, EpisodeHistory, change_pct, episode_metrics,
                                        summarise)
@@ -18,6 +19,6 @@ from gustenv.benchmark.tasks import SPLITS, TASKS, Task, get_task, tuned_gains
 
 __all__ = ["Task", "TASKS", "SPLITS", "get_task", "tuned_gains", "BASELINES", "SeedSchedule",
            "ResidualAction", "PolicyController", "LQGBaseline", "make_baseline",
-           "resolve_controller",
+           "resolve_controller", "ObservationHistory", "HistoryBuffer", "history_index",
            "run_benchmark", "fly_episode", "add_benchmark_command", "METRICS", "EpisodeHistory",
            "episode_metrics", "summarise", "change_pct"]

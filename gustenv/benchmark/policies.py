@@ -9,7 +9,9 @@ A controller is a callable ``controller(env, obs) -> action`` on the unwrapped
 A policy folder (``training/policies/<task>/<algo>/``) holds ``model.zip`` (Stable-Baselines3),
 ``vecnormalize.pkl`` (the observation statistics it was trained with), ``config.toml`` and
 ``meta.json``: ``algo`` ("ppo" or "sac"), ``task``, ``residual`` (``{"base": name, "scale": s}``
-or null) and the training commit. A residual policy's action is
+or null), ``history`` (``{"entries": [...], "length": n, "stride": k}`` or absent: the
+policy's input carries past observations, :mod:`gustenv.benchmark.history`) and the training
+commit. A residual policy's action is
 ``clip(base(env, obs) + s * policy(obs), -1, 1)``: the agent learns a correction to a tuned
 baseline rather than the whole control law.
 """
@@ -23,6 +25,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
+from gustenv.benchmark.history import HistoryBuffer, history_index
 from gustenv.benchmark.tasks import get_task, tuned_gains
 
 __all__ = ["SeedSchedule", "ResidualAction", "PolicyController", "LQGBaseline", "make_baseline",
@@ -176,13 +179,17 @@ class PolicyController:
         self.model = classes[algo].load(folder / "model.zip", device="cpu")
         with open(folder / "vecnormalize.pkl", "rb") as f:
             self.normalizer = pickle.load(f)
+        hist = self.meta.get("history")
+        self.history = HistoryBuffer(history_index(env, hist["entries"]), hist["length"],
+                                     hist.get("stride", 1)) if hist else None
+        env_obs = (env.observation_space.shape[0] + (self.history.size if hist else 0),)
         pol_obs = tuple(self.model.observation_space.shape)
         pol_act = tuple(self.model.action_space.shape)
-        if pol_obs != tuple(env.observation_space.shape) or \
-                pol_act != tuple(env.action_space.shape):
+        if pol_obs != env_obs or pol_act != tuple(env.action_space.shape):
             raise ValueError(f"policy {folder} has observation shape {pol_obs} and action "
                              f"shape {pol_act}; the task's env has observation shape "
-                             f"{tuple(env.observation_space.shape)} and action shape "
+                             f"{env_obs}" + (f" (with the policy's history {hist})" if hist
+                                            else "") + f" and action shape "
                              f"{tuple(env.action_space.shape)}")
         res = self.meta.get("residual")
         self.base = make_baseline(res["base"], self.meta.get("task"), res.get("gains")) \
@@ -191,7 +198,10 @@ class PolicyController:
         self.name = self.meta.get("name", f"{algo}")
 
     def __call__(self, env, obs) -> np.ndarray:
-        o = self.normalizer.normalize_obs(np.asarray(obs, dtype=np.float32)[None])[0]
+        x = np.asarray(obs, dtype=np.float32)
+        if self.history is not None:     # a new episode starts at env.steps == 0
+            x = self.history.reset(x) if env.steps == 0 else self.history.push(x)
+        o = self.normalizer.normalize_obs(x[None])[0]
         act = self.model.predict(o, deterministic=True)[0]
         if self.base is None:
             return np.clip(act, -1.0, 1.0).astype(np.float32)
