@@ -43,27 +43,42 @@ class Sequence:
         return np.asarray(a, dtype=np.float32)
 
 
-def histories(env, seed, actions):
-    """Stacked (OOP both wings, torsion both wings, altitude) histories of one flight."""
+class OnTop(Sequence):
+    """A fixed action sequence added to a baseline's command (``combine``, scale 1)."""
+
+    def __init__(self, actions, base):
+        super().__init__(actions)
+        self.base = base
+
+    def __call__(self, env, obs):
+        from gustenv.benchmark.policies import combine
+
+        return combine(self.base(env, obs), super().__call__(env, obs), 1.0)
+
+
+def histories(env, seed, actions, base=None):
+    """Stacked (OOP both wings, torsion both wings, altitude) histories of one flight (the
+    actions added to ``base``'s when given)."""
     from gustenv.benchmark.leaderboard import fly_episode
 
-    h = fly_episode(env, Sequence(actions), seed)
+    h = fly_episode(env, Sequence(actions) if base is None else OnTop(actions, base), seed)
     if h.termination_reason:
         raise RuntimeError(f"seed {seed}: the flight ended by {h.termination_reason}")
     return h.loads[:, :, 1], h.loads[:, :, 0], h.altitude_error
 
 
-def response_matrices(env, seed, n_steps, eps=1e-3):
-    """``y0`` and the Toeplitz matrices ``T`` of OOP, torsion and altitude of one seed."""
+def response_matrices(env, seed, n_steps, eps=1e-3, base=None):
+    """``y0`` and the Toeplitz matrices ``T`` of OOP, torsion and altitude of one seed (around
+    the closed loop of ``base`` when given: linear while its command does not saturate)."""
     k = env.action_space.shape[0]
     zero = np.zeros((n_steps, k))
-    y0 = histories(env, seed, zero)
+    y0 = histories(env, seed, zero, base)
     n = len(y0[2])
     Ts = [np.zeros((y.size, n_steps * k)) for y in y0]
     for j in range(k):
         pulse = zero.copy()
         pulse[0, j] = eps
-        y = histories(env, seed, pulse)
+        y = histories(env, seed, pulse, base)
         for t_mat, yj, yb in zip(Ts, y, y0):
             h = (yj - yb) / eps                      # (n,) or (n, 2) impulse response
             h = h.reshape(n, -1)

@@ -70,8 +70,10 @@ def main(argv=None) -> int:
     residual = json.loads((run / "residual.json").read_text()) \
         if (run / "residual.json").exists() else cfg.get("residual")
     fidelity = cfg["task"].get("fidelity", "nonlinear")
-    meta = {"algo": algo, "task": task, "label": f"{algo}" + ("-residual" if residual else ""),
-            "residual": residual, "history": cfg.get("history"), "model": which, "commit": args.commit or summary.get("commit"),
+    label = f"{algo}" + ("-residual" if residual else "") + f":{task}"   # unique per task
+    meta = {"algo": algo, "task": task, "label": label,
+            "residual": residual, "history": cfg.get("history"), "model": which,
+            "commit": args.commit or summary.get("commit"),
             "timesteps": args.checkpoint or summary.get("timesteps"),
             "best_at_timesteps": best_at if which == "best validation return" else None,
             "fidelity": fidelity,

@@ -49,3 +49,41 @@ def test_wrapper_matches_buffer_on_the_env(small_overrides, cache_env):
     assert obs[n + 18:] == pytest.approx(np.asarray(raw[-4])[idx])     # lag 3
     with pytest.raises(ValueError, match="neither an observation entry nor a group"):
         history_index(env, ["no_such_entry"])
+
+
+@pytest.mark.rl
+def test_policy_controller_replays_the_training_input(tmp_path, small_overrides, cache_env):
+    """A policy trained on ObservationHistory gets, flown as a benchmark controller from the
+    raw observations, the same input as through the wrapper (same actions, step by step);
+    meta.json with another history length is refused, the history named in the message."""
+    import json
+
+    sb3 = pytest.importorskip("stable_baselines3")
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from gustenv.benchmark import PolicyController
+
+    env = get_task("HALE-VK-regular").make_env(0.25, **small_overrides)
+    w = ObservationHistory(env, ["preview_w_10m", "oop_left"], length=3)
+    folder = tmp_path / "pol"
+    folder.mkdir()
+    model = sb3.PPO("MlpPolicy", w, n_steps=16, batch_size=16, seed=0, device="cpu")
+    model.save(folder / "model.zip")
+    norm = VecNormalize(DummyVecEnv([lambda: w]))
+    norm.obs_rms.mean[:] = 0.1           # a non-trivial normalisation
+    norm.save(str(folder / "vecnormalize.pkl"))
+    hist = {"entries": ["preview_w_10m", "oop_left"], "length": 3}
+    (folder / "meta.json").write_text(json.dumps({"algo": "ppo", "history": hist}))
+    ctrl = PolicyController(folder, env)
+    n = env.observation_space.shape[0]
+    obs, _ = w.reset(seed=1000)
+    for _ in range(4):
+        a = ctrl(env, obs[:n])
+        ref = np.clip(model.predict(norm.normalize_obs(obs[None])[0], deterministic=True)[0],
+                      -1, 1)
+        assert a == pytest.approx(ref, abs=1e-6)
+        obs, *_ = w.step(a)
+    (folder / "meta.json").write_text(json.dumps({"algo": "ppo",
+                                                  "history": {**hist, "length": 2}}))
+    with pytest.raises(ValueError, match=r"\(34,\).*\(32,\).*history"):
+        PolicyController(folder, env)
