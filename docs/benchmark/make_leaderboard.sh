@@ -9,9 +9,12 @@ set -euo pipefail
 if [ "${RESUME:-0}" != 1 ]; then rm -rf docs/benchmark/HALE-*/episodes; fi
 export OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 for task in HALE-VK-regular HALE-Kaimal-severe; do
-  ctrl="none,pitch_damper,load_feedback,load_feedback@k_oop=2,preview,lqg"
-  # every shipped agent on every task (an agent trained on another task tests transfer)
+  # the best tuned baselines, then every shipped agent on every task (an agent trained on
+  # another task tests transfer), then the other baselines: a run stopped early has the
+  # leaderboard's key rows
+  ctrl="none,load_feedback,preview"
   for p in training/policies/*/*/; do [ -f "$p/model.zip" ] && ctrl="$ctrl,${p%/}"; done
+  ctrl="$ctrl,load_feedback@k_oop=2,pitch_damper,lqg"
   nice -n 10 gustenv benchmark --task "$task" --controllers "$ctrl" --episodes 10 \
       --workers "${WORKERS:-1}" -o "docs/benchmark/$task"
 done

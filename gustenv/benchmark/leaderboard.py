@@ -80,6 +80,15 @@ def fly_episode(env, controller, seed: int) -> EpisodeHistory:
                           info["truncation_reason"])
 
 
+def _unique_labels(resolved: list) -> list:
+    """``(entry, label, controller)`` with every label that two entries share followed by
+    its entry (two policy folders of the same algorithm and task), so rows and episode files
+    stay apart."""
+    labels = [label for _, label, _ in resolved]
+    return [(e, label if labels.count(label) == 1 else f"{label} ({e})", c)
+            for e, label, c in resolved]
+
+
 def _slug(label: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", label).strip("_")
 
@@ -175,7 +184,7 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
         entries.insert(0, "none")
     overrides = dict(env_overrides or {})
     env = task.make_env(duration, **overrides)
-    resolved = [(e, *resolve_controller(e, task, env)) for e in entries]
+    resolved = _unique_labels([(e, *resolve_controller(e, task, env)) for e in entries])
     out = Path(output_dir)
     (out / "episodes").mkdir(parents=True, exist_ok=True)
     if int(workers) != workers or workers < 1:

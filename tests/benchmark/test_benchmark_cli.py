@@ -97,3 +97,13 @@ def test_baseline_entries_with_gains():
         resolve_controller("load_feedback@k_oop", "HALE-VK-regular", None)
     with pytest.raises(ValueError, match="k_x"):
         resolve_controller("load_feedback@k_x=1", "HALE-VK-regular", None)
+
+
+def test_shared_labels_are_told_apart():
+    """Two policy folders with the same meta label (same algorithm and task) get their
+    entries appended, so their rows and episode files stay apart; unique labels stay."""
+    from gustenv.benchmark.leaderboard import _unique_labels
+
+    got = _unique_labels([("none", "none", None), ("a/ppo", "ppo", None),
+                          ("b/ppo", "ppo", None)])
+    assert [label for _, label, _ in got] == ["none", "ppo (a/ppo)", "ppo (b/ppo)"]
