@@ -198,10 +198,18 @@ class PolicyController:
         self.name = self.meta.get("name", f"{algo}")
 
     def __call__(self, env, obs) -> np.ndarray:
+        return self.act(env, obs, self.policy_input(env, obs))
+
+    def policy_input(self, env, obs) -> np.ndarray:
+        """The policy's input before normalisation: ``obs`` with the history appended."""
         x = np.asarray(obs, dtype=np.float32)
         if self.history is not None:     # a new episode starts at env.steps == 0
             x = self.history.reset(x) if env.steps == 0 else self.history.push(x)
-        o = self.normalizer.normalize_obs(x[None])[0]
+        return x
+
+    def act(self, env, obs, x) -> np.ndarray:
+        """The action for the policy input ``x`` (the base's command from ``env``, ``obs``)."""
+        o = self.normalizer.normalize_obs(np.asarray(x, dtype=np.float32)[None])[0]
         act = self.model.predict(o, deterministic=True)[0]
         if self.base is None:
             return np.clip(act, -1.0, 1.0).astype(np.float32)
