@@ -1,4 +1,4 @@
-"""What a causal controller can do with the preview: the best linear preview filter on the linear model.
+"""What a causal controller can do with the preview: the best linear preview filter (linear model).
 
     python training/preview_bound.py HALE-VK-regular [--fit-seeds 1000,...] [--test-seeds 5001,...]
         [--lags 1,5,20,40] [--components w] [--base load_feedback] [-o preview_bound.json]
