@@ -16,8 +16,9 @@ linear model, for cheap pre-training); ``[algo]`` name ("ppo" | "sac"), total_ti
 max_wall_s, seed, torch_threads; ``[residual]`` base (a baseline name) and scale, or omit for
 a policy that outputs the whole action; ``[history]`` entries (observation names or groups),
 length, stride: past samples appended to the policy's input (``ObservationHistory``);
-``[env]`` extra ``HALEEnv`` keyword arguments of the training and validation envs (e.g. ``reward_weights``); ``[ppo]`` / ``[sac]`` SB3 keyword arguments
-(``net_arch`` and ``log_std_init`` go to ``policy_kwargs``); ``[eval]`` every, episodes;
+``[env]`` extra ``HALEEnv`` keyword arguments of the training and validation envs (e.g.
+``reward_weights``); ``[ppo]`` / ``[sac]`` SB3 keyword arguments (``net_arch`` and
+``log_std_init`` go to ``policy_kwargs``); ``[eval]`` every, episodes;
 ``[output]`` directory, checkpoint_every.
 """
 
