@@ -1,19 +1,24 @@
-"""Linear vs nonlinear env in mild von Karman turbulence: root-load RMS on the same seeds
-(issue 15; docs/verification.md item 33).
+"""Linear vs nonlinear env in turbulence: root-load RMS on the same seeds (issue 15;
+docs/verification.md items 33 and 39).
 
 Run from the repository root: ``python docs/linear/turbulence_rms.py [--seeds 0 1 2 3 4]
-[--duration 20]`` (each nonlinear episode is stored in ``docs/linear/runs/`` as soon as it is
-flown, so an interrupted run resumes). Writes ``docs/linear/turbulence_rms.json``;
+[--duration 20] [--turbulence vonkarman --case mild] [--stations 3 1]`` (each nonlinear
+episode is stored in ``docs/linear/runs/`` as soon as it is flown, so an interrupted run
+resumes). Writes ``docs/linear/turbulence_rms.json`` (mild von Karman) or
+``docs/linear/turbulence_rms_<turbulence>_<case>.json``; ``--stations`` adds the linear envs
+of models with those numbers of spanwise gust stations (``linear_options``) beside the
+default one;
 ``--trajectory SEED ...`` instead writes ``docs/linear/turbulence_track.json``: the linear
 model driven by the gust along the nonlinear aircraft's own track (see
 :func:`trajectory_check`).
 
-Both envs: ``gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild",
-duration=...)``, ``fidelity="nonlinear"`` (FSI tolerance 1e-4, the env's) and ``"linear"``,
+Both envs: ``gym.make("gustenv/HALE-v0", turbulence=..., case=..., duration=...)``,
+``fidelity="nonlinear"`` (FSI tolerance 1e-4, the env's) and ``"linear"``,
 ``turbulence_pool=None`` (every seed its own realisation), reset with the same seed (the
-same realisation in both), zero action. Compared: the RMS
-of the root OOP and torsion deviations from trim (both wings pooled) and the relative RMS
-difference of the OOP histories.
+same realisation in both), zero action. Compared: the RMS of the root OOP and torsion
+deviations from trim (both wings pooled), of the antisymmetric OOP (right - left) / 2 (the
+rolling load a spanwise-varying field makes), and the relative RMS difference of the OOP
+histories.
 """
 
 from __future__ import annotations
@@ -30,14 +35,16 @@ HERE = Path(__file__).resolve().parent
 RUNS = HERE / "runs"
 
 
-def episode(fidelity: str, seed: int, duration: float) -> np.ndarray:
+def episode(fidelity: str, seed: int, duration: float, turbulence: str = "vonkarman",
+            case: str = "mild", stations: int | None = None) -> np.ndarray:
     """Root-load deviations (n, 2, 3) [N m] of a zero-action episode."""
     import gymnasium as gym
 
     import gustenv  # noqa: F401
 
-    env = gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild", duration=duration,
-                   fidelity=fidelity, turbulence_pool=None)
+    extra = {} if stations is None else {"linear_options": {"gust_stations": stations}}
+    env = gym.make("gustenv/HALE-v0", turbulence=turbulence, case=case, duration=duration,
+                   fidelity=fidelity, turbulence_pool=None, **extra)
     u = env.unwrapped
     env.reset(seed=seed)
     a = np.zeros(env.action_space.shape, np.float32)
@@ -105,8 +112,6 @@ def trajectory_check(seed: int, duration: float) -> dict:
     import gymnasium as gym
 
     import gustenv  # noqa: F401
-    from gustenv.linear.channels import GUST_INPUTS
-
     path = RUNS / f"env_vk_mild_{seed}_{duration:g}s_track.npy"
     nl_env = gym.make("gustenv/HALE-v0", turbulence="vonkarman", case="mild",
                       duration=duration, turbulence_pool=None)
@@ -132,12 +137,11 @@ def trajectory_check(seed: int, duration: float) -> dict:
     lin = u.linear
     lin.reset()
     wind, w0, axes = u.wind, u._w0, u._axes
-    rows = [GUST_INPUTS.index(g) for g in lin.gusts]
-    lead = lin.info["lead_distance"] * axes[0]
+    line = lin.gust_line @ axes
     oop, own = [], []
     a = np.zeros(env.action_space.shape, np.float32)
     for k in range(len(track) - 1):
-        g = axes[rows] @ (wind.velocity((track[k, :3] + lead)[None], k * lin.dt)[0] - w0)
+        g = (wind.velocity(track[k, :3] + line, k * lin.dt) - w0) @ axes.T
         oop.append(lin.step(None, g)[lin.output_index["oop_right"]])
         env.step(a)
         own.append(u._reference_position())
@@ -158,40 +162,59 @@ def main():
     p.add_argument("--duration", type=float, default=20.0)
     p.add_argument("--trajectory", type=int, nargs="*", default=[],
                    help="seeds for the gust-along-the-nonlinear-track check")
+    p.add_argument("--turbulence", default="vonkarman")
+    p.add_argument("--case", default="mild")
+    p.add_argument("--stations", type=int, nargs="*", default=[],
+                   help="also the linear models with these numbers of gust stations")
+    p.add_argument("--no-analysis", action="store_true")
     args = p.parse_args()
+    default = (args.turbulence, args.case) == ("vonkarman", "mild")
+    tag = "vk_mild" if default else f"{args.turbulence}_{args.case}"
     if args.trajectory:
         out = {str(s): trajectory_check(s, args.duration) for s in args.trajectory}
         (HERE / "turbulence_track.json").write_text(json.dumps(out, indent=2))
         print(json.dumps(out, indent=2))
         return 0
-    res = {"duration": args.duration, "seeds": {}}
+    res = {"duration": args.duration, "turbulence": args.turbulence, "case": args.case,
+           "seeds": {}}
+
+    def rms(x):
+        return float(np.sqrt(np.mean(x ** 2)))
+
     for seed in args.seeds:
-        path = RUNS / f"env_vk_mild_{seed}_{args.duration:g}s.npy"
+        path = RUNS / f"env_{tag}_{seed}_{args.duration:g}s.npy"
         if path.exists():
             nl = np.load(path)
         else:
-            nl = episode("nonlinear", seed, args.duration)
+            nl = episode("nonlinear", seed, args.duration, args.turbulence, args.case)
             RUNS.mkdir(exist_ok=True)
             np.save(path, nl)
-        lin = episode("linear", seed, args.duration)
-        n = min(len(nl), len(lin))
-        nl, lin = nl[:n], lin[:n]
-
-        def rms(x):
-            return float(np.sqrt(np.mean(x ** 2)))
-
-        row = {"steps": n,
-               "oop_rms_nonlinear": rms(nl[..., 1]), "oop_rms_linear": rms(lin[..., 1]),
-               "torsion_rms_nonlinear": rms(nl[..., 0]), "torsion_rms_linear": rms(lin[..., 0]),
-               "oop_history_rel_rms_error": rms(lin[..., 1] - nl[..., 1]) / rms(nl[..., 1])}
-        row["oop_rms_ratio"] = row["oop_rms_linear"] / row["oop_rms_nonlinear"]
-        row["torsion_rms_ratio"] = row["torsion_rms_linear"] / row["torsion_rms_nonlinear"]
+        row = {"oop_rms_nonlinear": rms(nl[..., 1]), "torsion_rms_nonlinear": rms(nl[..., 0]),
+               "antisymmetric_oop_rms_nonlinear": rms(0.5 * (nl[:, 0, 1] - nl[:, 1, 1]))}
+        for k in [None] + list(args.stations):
+            lin = episode("linear", seed, args.duration, args.turbulence, args.case, k)
+            n = min(len(nl), len(lin))
+            a, b = nl[:n], lin[:n]
+            sfx = "" if k is None else f"_{k}_stations"
+            row.update({f"steps{sfx}": n, f"oop_rms_linear{sfx}": rms(b[..., 1]),
+                        f"torsion_rms_linear{sfx}": rms(b[..., 0]),
+                        f"antisymmetric_oop_rms_linear{sfx}": rms(0.5 * (b[:, 0, 1] -
+                                                                         b[:, 1, 1])),
+                        f"oop_history_rel_rms_error{sfx}": rms(b[..., 1] - a[..., 1]) /
+                        rms(a[..., 1])})
+            row[f"oop_rms_ratio{sfx}"] = row[f"oop_rms_linear{sfx}"] / rms(a[..., 1])
+            row[f"torsion_rms_ratio{sfx}"] = row[f"torsion_rms_linear{sfx}"] / rms(a[..., 0])
+            row[f"antisymmetric_oop_rms_ratio{sfx}"] = \
+                row[f"antisymmetric_oop_rms_linear{sfx}"] / \
+                rms(0.5 * (a[:, 0, 1] - a[:, 1, 1]))
         res["seeds"][str(seed)] = row
         print(seed, json.dumps(row), flush=True)
-        res["seeds"][str(seed)]["analysis"] = analyse(seed, nl, args.duration)
+        if not args.no_analysis:
+            res["seeds"][str(seed)]["analysis"] = analyse(seed, nl, args.duration)
     ratios = [r["oop_rms_ratio"] for r in res["seeds"].values()]
     res["oop_rms_ratio_range"] = [min(ratios), max(ratios)]
-    (HERE / "turbulence_rms.json").write_text(json.dumps(res, indent=2))
+    name = "turbulence_rms.json" if default else f"turbulence_rms_{tag}.json"
+    (HERE / name).write_text(json.dumps(res, indent=2))
     print(json.dumps(res, indent=2))
     return 0
 

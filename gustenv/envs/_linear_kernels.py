@@ -12,6 +12,11 @@ Wind kinds: ``WIND_UNIFORM`` (a constant velocity ``wconst``), ``WIND_GRID`` (a 
 frozen :class:`~gustenv.wind.GridField`, sampled here with
 :func:`gustenv.wind._kernels.sample_grid`), ``WIND_GIVEN`` (any other field: the caller
 samples the gust for one physics step and the preview, see :func:`substeps`, :func:`finish`).
+
+The gust is sampled on the model's gust line (M points: the lead point, or the wings' leading
+edges moved to it; :mod:`gustenv.linear.spanwise`) and projected on the gust inputs with the
+model's ``gust_projection`` rows ``proj`` (n_g, M) and flight-frame directions ``gust_axes``
+(n_g, 3).
 """
 
 from __future__ import annotations
@@ -121,23 +126,27 @@ def _limits(y, iy, load_rows, limits, par, t, w0z):
 
 
 @njit(cache=True)
-def substeps(n_sub, A, B, C, x, xn, y, u, u_rows, g_rows, act, action, authorities,
-             centres, rates, par, clock, pos0, ground, axes, lead, gust_axes, w0, kind, gust_given, wconst,
-             frozen, origin, spacing, shape, periodic, wu, wv, ww, load_rows, load_scale,
-             limits, iy, sq, codes, lead_point):
+def substeps(n_sub, A, Ak, B, C, x, xn, y, u, u_rows, g_rows, act, action, authorities,
+             centres, rates, par, clock, pos0, ground, axes, line, gust_axes, proj, w0, kind,
+             gust_given, wconst, frozen, origin, spacing, shape, periodic, wu, wv, ww,
+             load_rows, load_scale, limits, iy, sq, codes, line_points):
     """Up to ``n_sub`` physics steps (stopping at a termination or truncation).
 
     Per step: the actuators move toward the command ``centres + action * authorities``
-    (first-order lag ``par[P_GAIN]``, rate limit ``rates`` per step), the gust input is the wind at the lead point (``lead``
-    ahead of the reference point) less ``w0``, in the flight axes ``gust_axes`` (or
-    ``gust_given`` for ``WIND_GIVEN``, one step only), ``x <- A x + B u``, ``y = C x`` with
-    ``A`` in the banded modal form of :func:`gustenv.linear.modal_form` (3, n),
-    ``clock[0] += dt``, ``sq += mean over the wings of (load / load_scale)^2``. Updates
-    ``codes[0:3]``, ``codes[4]``; ``lead_point`` holds the next step's lead point [m].
+    (first-order lag ``par[P_GAIN]``, rate limit ``rates`` per step), the gust inputs
+    ``u[g_rows[k]] = sum_i proj[k, i] gust_axes[k] . (wind(p_i) - w0)`` on the gust line
+    points ``p_i`` (``line`` (M, 3) offsets from the reference point in G [m]; for
+    ``WIND_GIVEN`` the caller's ``gust_given`` (M, 3) wind less ``w0``, one step only),
+    ``x <- A x + B u``, ``y = C x`` with the first ``n - nk`` states in the banded modal
+    form ``A`` (3, n - nk) of :func:`gustenv.linear.modal_form` and the last ``nk`` (the
+    kinematic integrators) with the dense rows ``Ak`` (nk, n), ``clock[0] += dt``,
+    ``sq += mean over the wings of (load / load_scale)^2``. Updates ``codes[0:3]``,
+    ``codes[4]``; ``line_points`` (M, 3) holds the next step's gust line [m].
     """
     dt = par[P_DT]
     p = np.empty(3)
-    g = np.empty((1, 3))
+    npt = line.shape[0]
+    g = np.empty((npt, 3))
     nl = load_rows.size // 2
     for _ in range(n_sub):
         t = clock[0]
@@ -148,34 +157,41 @@ def substeps(n_sub, A, B, C, x, xn, y, u, u_rows, g_rows, act, action, authoriti
             move = (centres[k] + action[k] * authorities[k] - act[k]) * par[P_GAIN]
             act[k] += min(max(move, -rates[k]), rates[k])
         if kind == WIND_GIVEN:
-            for c in range(3):
-                g[0, c] = gust_given[c]
+            g[:] = gust_given
         else:
-            reference_position(y, iy, pos0, ground, axes, t, p)
-            for c in range(3):
-                lead_point[0, c] = p[c] + lead[c]
-            if _wind(kind, lead_point, t, wconst, frozen, origin, spacing, shape, periodic,
+            _line(y, iy, pos0, ground, axes, t, line, p, line_points)
+            if _wind(kind, line_points, t, wconst, frozen, origin, spacing, shape, periodic,
                      wu, wv, ww, g) >= 0:
                 codes[1] = 3
                 codes[4] = 1
                 break
-            for c in range(3):
-                g[0, c] -= w0[c]
         for k in range(u_rows.size):
             u[u_rows[k]] = act[k] - centres[k]
         for k in range(g_rows.size):
-            u[g_rows[k]] = gust_axes[k, 0] * g[0, 0] + gust_axes[k, 1] * g[0, 1] + \
-                gust_axes[k, 2] * g[0, 2]
+            v = 0.0
+            for i in range(npt):
+                v += proj[k, i] * (gust_axes[k, 0] * (g[i, 0] - w0[0]) +
+                                   gust_axes[k, 1] * (g[i, 1] - w0[1]) +
+                                   gust_axes[k, 2] * (g[i, 2] - w0[2]))
+            u[g_rows[k]] = v
         n = x.size
-        for i in range(n):
+        na = A.shape[1]
+        for i in range(na):
             v = A[0, i] * x[i]
-            if i + 1 < n:
+            if i + 1 < na:
                 v += A[1, i] * x[i + 1]
             if i > 0:
                 v += A[2, i] * x[i - 1]
             for k in range(u.size):
                 v += B[i, k] * u[k]
             xn[i] = v
+        for r in range(n - na):
+            v = 0.0
+            for j in range(n):
+                v += Ak[r, j] * x[j]
+            for k in range(u.size):
+                v += B[na + r, k] * u[k]
+            xn[na + r] = v
         x[:] = xn
         y[:] = C @ x
         clock[0] = t + dt
@@ -187,9 +203,17 @@ def substeps(n_sub, A, B, C, x, xn, y, u, u_rows, g_rows, act, action, authoriti
         codes[0] = _limits(y, iy, load_rows, limits, par, clock[0], w0[2])
         if codes[0]:
             break
-    reference_position(y, iy, pos0, ground, axes, clock[0], p)
-    for c in range(3):
-        lead_point[0, c] = p[c] + lead[c]
+    _line(y, iy, pos0, ground, axes, clock[0], line, p, line_points)
+
+
+@njit(cache=True, inline="always")
+def _line(y, iy, pos0, ground, axes, t, line, p, out):
+    """The gust line's points (M, 3) in G [m] at ``t``: ``line`` offsets from the reference
+    point (``p``, filled here)."""
+    reference_position(y, iy, pos0, ground, axes, t, p)
+    for i in range(line.shape[0]):
+        for c in range(3):
+            out[i, c] = p[c] + line[i, c]
 
 
 @njit(cache=True)
@@ -289,20 +313,20 @@ def finish(y, iy, load_rows, load_scale, act, centres, par, clock, w0, pos0, gro
 
 
 @njit(cache=True)
-def agent_step(n_sub, A, B, C, x, xn, y, u, u_rows, g_rows, act, action, authorities,
-               centres, rates, par, clock, pos0, ground, axes, lead, gust_axes, w0, kind,
-               wconst, frozen, origin, spacing, shape, periodic, wu, wv, ww, load_rows,
+def agent_step(n_sub, A, Ak, B, C, x, xn, y, u, u_rows, g_rows, act, action, authorities,
+               centres, rates, par, clock, pos0, ground, axes, line, gust_axes, proj, w0,
+               kind, wconst, frozen, origin, spacing, shape, periodic, wu, wv, ww, load_rows,
                load_scale, limits, iy, distances, mean_wind, sel, scales, bounds, weights,
-               steps_left, codes, phys, points, obs, clipped, terms, lead_point, trim_loads, root_loads):
+               steps_left, codes, phys, points, obs, clipped, terms, line_points, trim_loads,
+               root_loads):
     """:func:`substeps` then :func:`finish` for the winds sampled here (``WIND_UNIFORM``,
     ``WIND_GRID``), ``codes`` zeroed first; ``codes`` and ``clock`` as there."""
     codes[:] = 0
     sq = np.zeros(load_rows.size // 2)
-    nothing = np.zeros(3)
-    substeps(n_sub, A, B, C, x, xn, y, u, u_rows, g_rows, act, action, authorities, centres,
-             rates, par, clock, pos0, ground, axes, lead, gust_axes, w0, kind, nothing, wconst,
-             frozen, origin, spacing, shape, periodic, wu, wv, ww, load_rows, load_scale,
-             limits, iy, sq, codes, lead_point)
+    substeps(n_sub, A, Ak, B, C, x, xn, y, u, u_rows, g_rows, act, action, authorities, centres,
+             rates, par, clock, pos0, ground, axes, line, gust_axes, proj, w0, kind,
+             line_points, wconst, frozen, origin, spacing, shape, periodic, wu, wv, ww,
+             load_rows, load_scale, limits, iy, sq, codes, line_points)
     finish(y, iy, load_rows, load_scale, act, centres, par, clock, w0, pos0, ground, axes,
            kind, points, -1, wconst, frozen, origin, spacing, shape, periodic, wu, wv, ww,
            distances, mean_wind, sel, scales, bounds, weights, action, sq, steps_left, codes,

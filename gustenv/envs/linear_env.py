@@ -4,16 +4,20 @@
 action and observation spaces, actuators, rewards, limits, seeding and turbulence sources —
 with the coupled nonlinear simulation replaced by the reduced linear model about the same
 trim (:func:`gustenv.linear.linearise`, cached on disk: the first build flies the nonlinear
-model for some minutes). Per physics step the gust input is the wind at the model's gust lead
-point, on the flight path ahead of the reference point, minus the wind at the start point at
-t = 0 (the air the aircraft is trimmed in, as in the nonlinear env); the aircraft's position
+model for some minutes). Per physics step the gust inputs are the wind on the model's gust
+line (the wings' leading edges moved to the gust lead point, on the flight path ahead of the
+reference point; :mod:`gustenv.linear.spanwise`) minus the wind at the start point at t = 0
+(the air the aircraft is trimmed in, as in the nonlinear env), projected on the model's
+spanwise gust stations, so a field that varies along the span (Kaimal planes, Mann boxes,
+LES) loads the wings unevenly; the aircraft's position
 follows the trimmed track plus the model's along-, cross-track and altitude deviations.
 
 One numba kernel (:mod:`gustenv.envs._linear_kernels`) does the whole agent step for the
 winds it samples itself (uniform winds, steady and frozen :class:`~gustenv.wind.GridField`:
 "none", von Kármán, Kaimal, Mann); other winds (time-resolved fields, wind objects) are
 sampled in Python around the same kernels. The model is stepped in its real modal
-coordinates (:func:`gustenv.linear.modal_form`, O(n) per physics step): ``env.x`` is that
+coordinates (:func:`gustenv.linear.modal_form`, O(n) per physics step; the kinematic
+integrators as they are): ``env.x`` is that
 modal state, ``env.y`` the model's outputs.
 
 Differences from the nonlinear env (by construction of a linear model): the loads and
@@ -35,7 +39,7 @@ from gustenv.envs import _linear_kernels as K
 from gustenv.envs.hale_env import HALEEnv
 from gustenv.errors import FieldBoundsError
 from gustenv.linear import linearise, modal_form
-from gustenv.linear.channels import GUST_INPUTS, flight_axes
+from gustenv.linear.channels import flight_axes
 from gustenv.wind import GridField, UniformWind
 
 __all__ = ["LinearHALEEnv"]
@@ -76,12 +80,15 @@ class LinearHALEEnv(HALEEnv):
         missing = [c for c in self.channels if c not in lin.input_index]
         if missing:
             raise ValueError(f"the linear model lacks the input(s) {missing}")
-        # modal coordinates: an O(n) time step (the env's state self.x is z = T^-1 x)
-        self._A, self._B, self._C, _ = modal_form(lin.A, lin.B, lin.C)
+        # modal coordinates of the balanced part: an O(n) time step (the env's state self.x
+        # is z = T^-1 x); the kinematic integrators (a Jordan block: the cross-track
+        # position integrates the heading) stay as they are, with dense rows
+        self._A, self._Ak, self._B, self._C = _modal_with_integrators(lin)
         out = lin.output_index
         self._u_rows = np.array([lin.input_index[c] for c in self.channels])
         self._g_rows = np.array([lin.input_index[g] for g in lin.gusts], dtype=np.int64)
-        self._g_axes = np.array([GUST_INPUTS.index(g) for g in lin.gusts], dtype=np.int64)
+        self._g_axes = np.asarray(lin.gust_direction, dtype=np.int64)
+        self._g_proj = np.ascontiguousarray(lin.gust_projection)
         self._loads_rows = np.array([out[k] for k in ("torsion_right", "oop_right", "ip_right",
                                                       "torsion_left", "oop_left", "ip_left")])
         self._iy = np.array([out[k] for k in K.Y_NAMES])
@@ -132,7 +139,7 @@ class LinearHALEEnv(HALEEnv):
                              f"ground; raise altitude")
         self._pos0, self._w0 = pos0, w0
         self._ground = w0 + self.airspeed * self._axes[0]
-        self._lead = self.linear.info["lead_distance"] * self._axes[0]
+        self._line = np.ascontiguousarray(self.linear.gust_line @ self._axes)
         self._gust_axes = np.ascontiguousarray(self._axes[self._g_axes])
         self.time_limit = self.source.time_limit(wind)
         self.mean_wind = self._mean_wind(wind, x0)
@@ -146,7 +153,7 @@ class LinearHALEEnv(HALEEnv):
         self.x, self._xn, self._u = np.zeros(n), np.zeros(n), np.zeros(m)
         self.y = np.zeros(len(self.linear.outputs))
         self._clock = np.zeros(1)
-        self._lead_point = (pos0 + self._lead).reshape(1, 3)     # lead point at t = 0
+        self._line_points = pos0 + self._line                    # gust line at t = 0
         self._points = np.zeros((len(self._distances), 3))
         self._codes = np.zeros(6, dtype=np.int64)
         self._root = np.zeros((2, 3))
@@ -168,16 +175,16 @@ class LinearHALEEnv(HALEEnv):
         self.steps += 1
         codes = self._codes
         if self._kind != K.WIND_GIVEN:
-            K.agent_step(self.n_sub, self._A, self._B, self._C, self.x, self._xn, self.y,
+            K.agent_step(self.n_sub, self._A, self._Ak, self._B, self._C, self.x, self._xn, self.y,
                          self._u, self._u_rows, self._g_rows, self._act, a,
-                         self._authorities, self._centres, self._rates, self._par, self._clock, self._pos0,
-                         self._ground, self._axes, self._lead, self._gust_axes, self._w0,
-                         self._kind, *self._grid, self._loads_rows, self._load_scale2,
-                         self._limits2, self._iy, self._distances, self.mean_wind, self._sel,
-                         self._scales, self._bounds64, self._weights,
-                         self.max_steps - self.steps, codes, self._phys, self._points,
-                         self._obs, self._clipped, self._terms, self._lead_point,
-                         self._trim_loads, self._root)
+                         self._authorities, self._centres, self._rates, self._par,
+                         self._clock, self._pos0, self._ground, self._axes, self._line,
+                         self._gust_axes, self._g_proj, self._w0, self._kind, *self._grid,
+                         self._loads_rows, self._load_scale2, self._limits2, self._iy,
+                         self._distances, self.mean_wind, self._sel, self._scales,
+                         self._bounds64, self._weights, self.max_steps - self.steps, codes,
+                         self._phys, self._points, self._obs, self._clipped, self._terms,
+                         self._line_points, self._trim_loads, self._root)
         else:
             codes[:] = 0
             sq = np.zeros(3)
@@ -186,7 +193,7 @@ class LinearHALEEnv(HALEEnv):
                     codes[1] = 2
                     break
                 try:
-                    g = self.wind.velocity(self._lead_point, self._clock[0])[0] - self._w0
+                    g = self.wind.velocity(self._line_points, self._clock[0])
                 except FieldBoundsError:
                     codes[1], codes[4] = 3, 1
                     break
@@ -256,13 +263,13 @@ class LinearHALEEnv(HALEEnv):
         self._grid = grid
 
     def _substeps(self, n_sub, action, gust, sq):
-        K.substeps(n_sub, self._A, self._B, self._C, self.x, self._xn, self.y, self._u,
+        K.substeps(n_sub, self._A, self._Ak, self._B, self._C, self.x, self._xn, self.y, self._u,
                    self._u_rows, self._g_rows, self._act, action, self._authorities,
-                   self._centres, self._rates,
-                   self._par, self._clock, self._pos0, self._ground, self._axes, self._lead,
-                   self._gust_axes, self._w0, self._kind, gust, *self._grid, self._loads_rows,
+                   self._centres, self._rates, self._par, self._clock, self._pos0,
+                   self._ground, self._axes, self._line, self._gust_axes, self._g_proj,
+                   self._w0, self._kind, gust, *self._grid, self._loads_rows,
                    self._load_scale2, self._limits2, self._iy, sq, self._codes,
-                   self._lead_point)
+                   self._line_points)
 
     def _finish(self, action, sq, reset: bool = False):
         """The end-of-step kernel; for ``WIND_GIVEN`` the preview wind is sampled here (at
@@ -345,6 +352,22 @@ class _LinearView:
                        fs["position"][None], env.t)[0],
                    "tip_z": env._trim_tip() + y[[i["tip_z_right"], i["tip_z_left"]]]})
         return fs
+
+
+def _modal_with_integrators(lin):
+    """``(bands (3, na), Ak (nk, n), B, C)``: ``lin`` in the coordinates ``z = T^-1 x`` with
+    ``T = blockdiag(T_a, I)``, ``T_a`` the real modal basis of the ``na`` balanced states
+    (:func:`gustenv.linear.modal_form`) and ``Ak`` the rows of the ``nk`` kinematic
+    integrators."""
+    na = int(lin.info.get("aero_order", lin.order))
+    bands, _, _, Ta = modal_form(lin.A[:na, :na], lin.B[:na], lin.C[:, :na])
+    n = lin.order
+    T = np.eye(n)
+    T[:na, :na] = Ta
+    Ti = np.eye(n)
+    Ti[:na, :na] = np.linalg.inv(Ta)
+    Ak = np.ascontiguousarray((Ti @ lin.A @ T)[na:])
+    return bands, Ak, np.ascontiguousarray(Ti @ lin.B), np.ascontiguousarray(lin.C @ T)
 
 
 def _frame(heading: float, pitch: float) -> np.ndarray:

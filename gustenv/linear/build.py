@@ -24,10 +24,11 @@ from gustenv.errors import ModelOrderError, TrimError
 from gustenv.linear.channels import INPUTS, OUTPUTS
 from gustenv.linear.identification import (DEFAULT_AMPLITUDES, PULSE_VERSION,
                                            impulse_responses)
-from gustenv.linear.model import LinearModel, augment_kinematics
+from gustenv.linear.model import LinearModel, augment_kinematics, lateral_drift
 from gustenv.linear.realisation import balanced_truncation, era
+from gustenv.linear.spanwise import expand_inputs, parse_channel
 
-__all__ = ["linearise", "linear_key", "DEFAULT_FSI_TOL", "TRIM_TOL"]
+__all__ = ["linearise", "linear_key", "DEFAULT_FSI_TOL", "TRIM_TOL", "GUST_STATIONS"]
 
 log = logging.getLogger(__name__)
 
@@ -39,6 +40,10 @@ DEFAULT_FSI_TOL = 1e-6
 #: that balanced truncation then reduces): its discarded tail is at the pulse responses'
 #: noise level.
 ERA_RTOL = 1e-5
+
+#: Spanwise gust stations of the default model (:mod:`gustenv.linear.spanwise`): right tip,
+#: centre, left tip — each wing's mean gust and its first moment.
+GUST_STATIONS = 3
 
 #: Largest trim residual (force [N] / moment [N m]) accepted as a trim.
 TRIM_TOL = 1e-3
@@ -97,7 +102,7 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
               inputs=INPUTS, amplitudes: dict | None = None,
               fsi_tol: float = DEFAULT_FSI_TOL, trim_result=None, trim_tol: float = TRIM_TOL,
               check_stable: bool = True, cache_dir=None, progress=None,
-              workers: int = 1) -> LinearModel:
+              workers: int = 1, gust_stations: int = GUST_STATIONS) -> LinearModel:
     """The linear aeroelastic flight model of ``model`` about its level-flight trim.
 
     Parameters
@@ -113,7 +118,10 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
     rtol : float
         Relative Hankel-singular-value error bound for the automatic order.
     inputs : sequence of str
-        Input channels (:data:`~gustenv.linear.channels.INPUTS`).
+        Input channels (:data:`~gustenv.linear.channels.INPUTS`); with ``gust_stations > 1``
+        the model has ``gust_stations`` station inputs for each of the forward and vertical
+        gusts (``gust_up_s0`` ... from the right tip to the left,
+        :mod:`gustenv.linear.spanwise`).
     amplitudes : dict, optional
         Pulse amplitudes overriding :data:`~gustenv.linear.identification.DEFAULT_AMPLITUDES`.
     fsi_tol : float
@@ -131,7 +139,11 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
     progress : callable(str), optional
         Called with a message when the pulse flights are done.
     workers : int
-        Processes flying the pulse flights in parallel (10 flights for all inputs).
+        Processes flying the pulse flights in parallel (for all inputs 10 flights, plus 4 per
+        extra pair of spanwise stations).
+    gust_stations : int
+        Spanwise gust stations: 1 (the gust at one lead point on the centreline) or an odd
+        number >= 3 (:mod:`gustenv.linear.spanwise`).
 
     Raises
     ------
@@ -157,16 +169,18 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
         set(amplitudes or {}) - set(DEFAULT_AMPLITUDES)
     if unknown or not inputs:
         raise ValueError(f"unknown input channel(s) {sorted(unknown)}; valid: {INPUTS}")
+    model_inputs = expand_inputs(inputs, gust_stations)
     amps = {k: float(v) for k, v in {**DEFAULT_AMPLITUDES, **(amplitudes or {})}.items()}
     n_steps = int(round(duration / dt))
     settings = {"n_steps": n_steps, "order": order, "rtol": float(rtol), "inputs": inputs,
                 "amplitudes": tuple(sorted(amps.items())), "fsi_tol": float(fsi_tol),
                 "alpha": float(tr.alpha), "elevator": float(tr.elevator),
-                "thrust": float(tr.thrust)}
+                "thrust": float(tr.thrust), "gust_stations": int(gust_stations)}
     tkey = trim_key(cm, tr.airspeed, tr.rho, tr.gravity, dt, wake_panels)
     key = linear_key(tkey, settings)
     pulse_key = linear_key(tkey, {**{k: v for k, v in settings.items()
-                                     if k not in ("order", "rtol", "inputs")},
+                                     if k not in ("order", "rtol", "inputs",
+                                                  "gust_stations")},
                                   "version": PULSE_VERSION}, modules=("channels.py",))
     folder = folder_of(cache_dir)
     path = folder / "linear" / f"{key}.npz" if folder is not None else None
@@ -185,12 +199,16 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
                                      dt, wake_panels, fsi_tol)
     else:
         make_sim = functools.partial(_make_sim, cm, tr, dt, wake_panels, fsi_tol)
-    markov = impulse_responses(make_sim, n_steps, inputs=inputs, amplitudes=amps,
-                               progress=progress, store=store, workers=workers)
-    scale = np.array([amps[k] for k in inputs])
-    peak = np.abs(markov.Y * scale[None, None, :]).max(axis=(0, 2))
+    markov = impulse_responses(make_sim, n_steps, inputs=model_inputs, amplitudes=amps,
+                               progress=progress, store=store, workers=workers,
+                               gust_stations=gust_stations)
+    scale = np.array([amps[parse_channel(k)[0]] for k in model_inputs])
+    # a turn leaves the heading and so the lateral ground speed changed: the realisation
+    # takes the decaying drift lateral_speed - U heading instead (augment_kinematics)
+    Y = lateral_drift(markov.Y, OUTPUTS, dt, float(tr.airspeed))
+    peak = np.abs(Y * scale[None, None, :]).max(axis=(0, 2))
     out_scale = np.where(peak > 0, peak, 1.0)
-    full = era(markov.Y, rtol=ERA_RTOL, input_scale=scale, output_scale=out_scale,
+    full = era(Y, rtol=ERA_RTOL, input_scale=scale, output_scale=out_scale,
                check_stable=True, dt=dt)
     if order is not None and isinstance(order, (int, np.integer)) and \
             order > full.A.shape[0]:
@@ -199,9 +217,10 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
         real = balanced_truncation(full.A, full.B, full.C, order=order, rtol=rtol,
                                    input_scale=scale, output_scale=out_scale, dt=dt)
     else:
-        real = full if order is None else era(markov.Y, order=order, input_scale=scale,
+        real = full if order is None else era(Y, order=order, input_scale=scale,
                                               output_scale=out_scale, check_stable=False)
-    A, B, C, names = augment_kinematics(real.A, real.B, real.C, OUTPUTS, dt)
+    A, B, C, names = augment_kinematics(real.A, real.B, real.C, OUTPUTS, dt,
+                                        heading_speed=float(tr.airspeed))
     info = {"alpha": float(tr.alpha), "elevator": float(tr.elevator),
             "thrust": float(tr.thrust), "airspeed": float(tr.airspeed),
             "trim_loads": tr.root_loads().ravel(), "lead_distance": markov.lead_distance,
@@ -210,8 +229,10 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
             "era_singular_values": full.hankel_singular_values,
             "error_bound": real.error_bound, "identification_time": markov.wall_time,
             "build_time": time.perf_counter() - start, "key": key,
-            "markov_steps": n_steps}
-    lin = LinearModel(A, B, C, np.zeros((C.shape[0], B.shape[1])), dt, inputs, names, info)
+            "markov_steps": n_steps, "gust_stations": markov.gust_stations,
+            "gust_line": markov.gust_line, "gust_weights": markov.gust_weights}
+    lin = LinearModel(A, B, C, np.zeros((C.shape[0], B.shape[1])), dt, model_inputs, names,
+                      info)
     log.info("linear model: %d balanced states (+4 kinematic), bound %.3g, built in %.1f s",
              real.A.shape[0], real.error_bound, info["build_time"])
     if path is not None:

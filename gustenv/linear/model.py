@@ -1,9 +1,9 @@
 """The linear flight model: a discrete-time state-space system about a trim.
 
 ``x_(k+1) = A x_k + B u_k``, ``y_k = C x_k + D u_k`` at the time step ``dt``, with ``u`` the
-control deflections about trim and the gust velocity at the gust lead point
-(:mod:`gustenv.linear.channels`) and ``y`` the deviations of root loads and flight state from
-trim. The state is the balanced aeroelastic state of the realisation followed by four
+control deflections about trim and the gust inputs (the gust at the gust lead point,
+:mod:`gustenv.linear.channels`, or its spanwise station values, :mod:`gustenv.linear.spanwise`)
+and ``y`` the deviations of root loads and flight state from trim. The state is the balanced aeroelastic state of the realisation followed by four
 kinematic integrators (altitude, heading, along- and cross-track position), which are exact
 and marginally stable by nature (eigenvalue 1).
 """
@@ -19,9 +19,10 @@ import numpy as np
 from gustenv._atomic import atomic_path
 from gustenv.linear._kernels import advance
 from gustenv.linear.channels import (CONTROL_INPUTS, GUST_INPUTS, KINEMATIC, flight_axes)
+from gustenv.linear.spanwise import parse_channel, projection
 from gustenv.wind import WindField
 
-__all__ = ["LinearModel", "Mode", "augment_kinematics"]
+__all__ = ["LinearModel", "Mode", "augment_kinematics", "lateral_drift"]
 
 #: Typical magnitudes used to weigh outputs when naming modes (loads [N m], angles [rad],
 #: rates [rad/s], speeds [m/s], tip heights [m]).
@@ -74,22 +75,43 @@ class Mode:
     participation: dict = field(repr=False)
 
 
-def augment_kinematics(A, B, C, outputs: tuple, dt: float):
-    """Append the kinematic integrators of :data:`~gustenv.linear.channels.KINEMATIC`:
-    ``z_(k+1) = z_k + dt / 2 (v_k + v_(k+1))`` with ``v = C_v x``. Returns (A, B, C, names)."""
-    n, m = B.shape
-    rows = [outputs.index(rate) for _, rate in KINEMATIC]
-    Cv = C[rows]
-    k = len(rows)
-    A2 = np.zeros((n + k, n + k))
-    A2[:n, :n] = A
-    A2[n:, :n] = 0.5 * dt * Cv @ (np.eye(n) + A)
-    A2[n:, n:] = np.eye(k)
-    B2 = np.vstack([B, 0.5 * dt * Cv @ B])
-    C2 = np.zeros((C.shape[0] + k, n + k))
-    C2[:C.shape[0], :n] = C
-    C2[C.shape[0]:, n:] = np.eye(k)
-    return A2, B2, C2, tuple(outputs) + tuple(name for name, _ in KINEMATIC)
+def augment_kinematics(A, B, C, outputs: tuple, dt: float, heading_speed: float = 0.0):
+    """Append the kinematic integrators of :data:`~gustenv.linear.channels.KINEMATIC`, one
+    after the other: ``z_(k+1) = z_k + dt / 2 (v_k + v_(k+1))`` with ``v = C_v x`` the rate
+    row in the system augmented so far. With ``heading_speed`` U [m/s] the ``lateral_speed``
+    row of ``C`` is the lateral *drift* ``lateral_speed - U heading`` (which decays where the
+    lateral speed itself does not: a turn leaves the heading changed) and becomes
+    ``drift + U heading`` once the heading integrator exists. Returns (A, B, C, names)."""
+    A, B, C = (np.asarray(M, dtype=float) for M in (A, B, C))
+    names = list(outputs)
+    for name, rate in KINEMATIC:
+        if rate == "lateral_speed" and heading_speed:
+            C = C.copy()
+            C[names.index(rate)] += heading_speed * C[names.index("heading")]
+        n, m = B.shape
+        cv = C[names.index(rate)]
+        A2 = np.zeros((n + 1, n + 1))
+        A2[:n, :n] = A
+        A2[n, :n] = 0.5 * dt * cv @ (np.eye(n) + A)
+        A2[n, n] = 1.0
+        B2 = np.vstack([B, 0.5 * dt * cv @ B])
+        C2 = np.zeros((C.shape[0] + 1, n + 1))
+        C2[:-1, :n] = C
+        C2[-1, n] = 1.0
+        A, B, C = A2, B2, C2
+        names.append(name)
+    return A, B, C, tuple(names)
+
+
+def lateral_drift(Y: np.ndarray, outputs: tuple, dt: float, heading_speed: float):
+    """Markov parameters ``Y`` (n_steps + 1, p, m) with the ``lateral_speed`` row replaced by
+    the drift ``lateral_speed - U heading`` of :func:`augment_kinematics`, the heading the
+    trapezoidal integral of ``heading_rate`` (the integrator's own rule)."""
+    Y = np.array(Y, dtype=float)
+    hr = Y[:, outputs.index("heading_rate")]
+    heading = dt * (np.cumsum(hr, axis=0) - 0.5 * hr - 0.5 * hr[:1])
+    Y[:, outputs.index("lateral_speed")] -= heading_speed * heading
+    return Y
 
 
 class LinearModel:
@@ -106,7 +128,9 @@ class LinearModel:
         Trim and build data: ``alpha``, ``elevator``, ``thrust``, ``airspeed`` (trim, SI),
         ``trim_loads`` (6,) [N m], ``lead_distance`` [m] (gust lead point ahead of the
         reference point), ``aero_order`` (balanced states before the integrators),
-        ``hankel_singular_values``, ``error_bound``, ``build_time`` [s], ``key``.
+        ``hankel_singular_values``, ``error_bound``, ``build_time`` [s], ``key``; with
+        spanwise gust inputs ``gust_stations`` (K,), ``gust_line`` (M, 3) and
+        ``gust_weights`` (M,) (:func:`gustenv.linear.identification.gust_line`).
     """
 
     def __init__(self, A, B, C, D, dt: float, inputs, outputs, info: dict):
@@ -126,8 +150,41 @@ class LinearModel:
         self.input_index = {k: i for i, k in enumerate(self.inputs)}
         self.output_index = {k: i for i, k in enumerate(self.outputs)}
         self.controls = tuple(c for c in self.inputs if c in CONTROL_INPUTS)
-        self.gusts = tuple(c for c in self.inputs if c in GUST_INPUTS)
+        self.gusts = tuple(c for c in self.inputs if parse_channel(c)[0] in GUST_INPUTS)
+        self._gust_sampling()
         self.x = np.zeros(n)
+
+    def _gust_sampling(self) -> None:
+        """The gust line and the matrices turning its samples into the gust inputs."""
+        info = self.info
+        line = info.get("gust_line")
+        if line is None:
+            line = np.array([[float(info.get("lead_distance", 0.0)), 0.0, 0.0]])
+        #: Points (M, 3) where the gust is sampled: offsets from the reference point in the
+        #: trim flight frame (forward, left, up) [m].
+        self.gust_line = np.asarray(line, dtype=float).reshape(-1, 3)
+        m = self.gust_line.shape[0]
+        weights = np.asarray(info.get("gust_weights", np.ones(m)), dtype=float)
+        stations = np.asarray(info.get("gust_stations", np.zeros(1)), dtype=float)
+        P = projection(stations, self.gust_line[:, 1], weights) if m > 1 else np.ones((1, 1))
+        mean = weights / weights.sum()
+        #: Gust inputs from line samples g (M, 3) in the flight frame:
+        #: ``u[k] = gust_projection[k] @ g[:, gust_direction[k]]``.
+        self.gust_projection = np.zeros((len(self.gusts), m))
+        self.gust_direction = np.zeros(len(self.gusts), dtype=np.int64)
+        for k, name in enumerate(self.gusts):
+            base, j = parse_channel(name)
+            self.gust_direction[k] = GUST_INPUTS.index(base)
+            self.gust_projection[k] = mean if j is None else P[j]
+
+    def gust_inputs(self, samples) -> np.ndarray:
+        """The gust inputs (in ``self.gusts`` order) of gust velocities ``samples`` (M, 3) at
+        the ``gust_line`` points, in the trim flight frame (forward, left, up) [m/s]."""
+        g = np.asarray(samples, dtype=float)
+        if g.shape != self.gust_line.shape:
+            raise ValueError(f"gust samples must have the gust line's shape "
+                             f"{self.gust_line.shape}; got {g.shape}")
+        return np.einsum("km,mk->k", self.gust_projection, g[:, self.gust_direction])
 
     @property
     def order(self) -> int:
@@ -145,26 +202,38 @@ class LinearModel:
                 continue
             if isinstance(values, dict):
                 for k, v in values.items():
-                    if k not in self.input_index:
+                    rows = [self.input_index[k]] if k in self.input_index else \
+                        [i for i, c in enumerate(self.inputs) if parse_channel(c)[0] == k] \
+                        if group == "gust" else []
+                    if not rows:
                         raise ValueError(f"unknown {group} input {k!r}; inputs: {self.inputs}")
-                    vec[self.input_index[k]] = float(v)
-            else:
-                names = self.controls if group == "control" else self.gusts
-                arr = np.asarray(values, dtype=float).ravel()
-                if arr.size != len(names):
-                    raise ValueError(f"{group} must have {len(names)} entries {names}; got "
-                                     f"{arr.size}")
-                for k, v in zip(names, arr):
-                    vec[self.input_index[k]] = v
+                    vec[rows] = float(v)
+                continue
+            names = self.controls if group == "control" else self.gusts
+            arr = np.asarray(values, dtype=float)
+            if group == "gust" and arr.size != len(names) and arr.shape in \
+                    ((3,), self.gust_line.shape):
+                arr = self.gust_inputs(np.broadcast_to(arr, self.gust_line.shape))
+            arr = arr.ravel()
+            if arr.size != len(names):
+                extra = f", (3,) uniform or {self.gust_line.shape} samples on the gust line" \
+                    if group == "gust" else ""
+                raise ValueError(f"{group} must have {len(names)} entries {names}{extra}; "
+                                 f"got shape {np.shape(values)}")
+            for k, v in zip(names, arr):
+                vec[self.input_index[k]] = v
         if not np.all(np.isfinite(vec)):
             raise ValueError(f"inputs must be finite; got {vec.tolist()}")
         return vec
 
     def step(self, u=None, gust=None) -> np.ndarray:
         """Advance one step with control deflections ``u`` about trim [rad] (dict by name or
-        array in ``self.controls`` order) held during the step and the gust ``gust`` at the
-        lead point at the step's start [m/s] (dict or array in ``self.gusts`` order: forward,
-        left, up); returns the outputs at the step's end (deviations from trim)."""
+        array in ``self.controls`` order) held during the step and the gust at the step's
+        start [m/s]: a dict by input name (a spanwise channel's base name, e.g.
+        ``"gust_up"``, sets all its stations), an array in ``self.gusts`` order, a (3,)
+        gust uniform across the span (forward, left, up in the trim flight frame) or samples
+        (M, 3) on ``gust_line`` (:meth:`gust_inputs`); returns the outputs at the step's end
+        (deviations from trim)."""
         vec = self._input(u, gust)
         y = np.empty(self.C.shape[0])
         x = np.empty(self.order)
@@ -181,9 +250,10 @@ class LinearModel:
                  mean_wind=None) -> dict:
         """Fly ``duration`` seconds from trim through ``wind``.
 
-        The gust input at step k is the wind at the gust lead point (``lead_distance`` ahead
-        of the reference point on the flight path) at t_k, less ``mean_wind`` (default: the
-        wind at ``position`` at t = 0), in the trim flight frame. The reference point moves
+        The gust inputs at step k come from the wind on the gust line (``gust_line``: the
+        lead point, or the wings' leading edges moved to it) at t_k, less ``mean_wind``
+        (default: the wind at ``position`` at t = 0), in the trim flight frame
+        (:meth:`gust_inputs`). The reference point moves
         along the trimmed track at airspeed plus mean wind, plus the model's along-,
         cross-track and altitude deviations.
 
@@ -204,18 +274,17 @@ class LinearModel:
         mean = wind.velocity(pos0[None], 0.0)[0] if mean_wind is None else \
             np.asarray(mean_wind, dtype=float)
         ground = mean + self.info["airspeed"] * axes[0]
-        lead = self.info["lead_distance"]
+        line = self.gust_line @ axes                 # (M, 3) offsets in G
         idx = [self.output_index[k] for k in ("along_track", "cross_track", "altitude")]
-        gust_rows = [GUST_INPUTS.index(g) for g in self.gusts]
         self.reset()
         y = np.zeros((n + 1, len(self.outputs)))
         uu = np.zeros((n, len(self.inputs)))
         for k in range(n):
             t = k * self.dt
             dev = y[k, idx]
-            p = pos0 + ground * t + (dev[0] + lead) * axes[0] + dev[1] * axes[1]
+            p = pos0 + ground * t + dev[0] * axes[0] + dev[1] * axes[1]
             p[2] += dev[2]
-            g = axes[gust_rows] @ (wind.velocity(p[None], t)[0] - mean)
+            g = self.gust_inputs((wind.velocity(p + line, t) - mean) @ axes.T)
             if callable(controls):
                 u = controls(k, y[k])
             elif controls is None or isinstance(controls, dict):
