@@ -41,6 +41,10 @@ DEFAULT_FSI_TOL = 1e-6
 #: noise level.
 ERA_RTOL = 1e-5
 
+#: Relative Hankel-singular-value bound of the balanced truncation (``2 sum_(i>n) sigma_i <=
+#: rtol sigma_1``, scaled units).
+ORDER_RTOL = 5e-3
+
 #: Spanwise gust stations of the default model (:mod:`gustenv.linear.spanwise`): right tip,
 #: centre, left tip — each wing's mean gust and its first moment.
 GUST_STATIONS = 3
@@ -98,7 +102,7 @@ def _make_sim(cm, tr, dt, wake_panels, fsi_tol, wind):
 
 def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
               rho: float = 1.225, gravity: float = 9.81, wake_panels: int = 20,
-              duration: float = 30.0, order: int | None = None, rtol: float = 1e-5,
+              duration: float = 30.0, order: int | None = None, rtol: float = ORDER_RTOL,
               inputs=INPUTS, amplitudes: dict | None = None,
               fsi_tol: float = DEFAULT_FSI_TOL, trim_result=None, trim_tol: float = TRIM_TOL,
               check_stable: bool = True, cache_dir=None, progress=None,
@@ -116,7 +120,8 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
     order : int, optional
         Balanced states kept; default the smallest meeting ``rtol``.
     rtol : float
-        Relative Hankel-singular-value error bound for the automatic order.
+        Relative Hankel-singular-value error bound for the automatic order
+        (:data:`ORDER_RTOL`).
     inputs : sequence of str
         Input channels (:data:`~gustenv.linear.channels.INPUTS`); with ``gust_stations > 1``
         the model has ``gust_stations`` station inputs for each of the forward and vertical
