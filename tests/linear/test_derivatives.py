@@ -6,6 +6,7 @@ residual (docs/verification.md item 40)."""
 
 import numpy as np
 import pytest
+from scipy.differentiate import jacobian
 
 from gustenv.linear.structural import trim_structure
 from gustenv.structure import _kernels as K
@@ -34,14 +35,18 @@ def test_beam_tangent_at_trim_matches_finite_differences(small_trim, kind):
     r0, J = asm.evaluate(state, inc, loads, flags, **kw)
     J = J.toarray()
     _, Jcs = asm.evaluate(state, inc, loads, flags, reference=True, **kw)
-    Jfd = np.zeros_like(J)
-    h = 1e-6
-    for c, d in enumerate(asm.free_dofs):
-        e = np.zeros_like(inc)
-        e[d] = h
-        rp, _ = asm.evaluate(state, inc + e, loads, flags, want_jac=False, **kw)
-        rm, _ = asm.evaluate(state, inc - e, loads, flags, want_jac=False, **kw)
-        Jfd[:, c] = ((rp - rm) / (2 * h))[asm.free]
+
+    def residual(x):              # free increments (n_free, ...) -> free residual (n_free, ...)
+        cols = np.asarray(x).reshape(asm.n_free, -1)
+        out = []
+        for c in cols.T:
+            full = inc.copy()
+            full[asm.free_dofs] = c
+            out.append(asm.evaluate(state, full, loads, flags, want_jac=False, **kw)[0][asm.free])
+        return np.stack(out, axis=-1).reshape(np.shape(x))
+
+    # central difference, step 1e-6 (order 2, one iteration: no Richardson extrapolation)
+    Jfd = jacobian(residual, np.zeros(asm.n_free), order=2, maxiter=1, initial_step=1e-6).df
     scale = np.abs(J).max()
     assert np.abs(loads.dead).max() > 10.0            # N: a loaded, deformed state
     if kind == "static":            # the trim is an equilibrium of the static residual
