@@ -72,3 +72,33 @@ def test_mild_von_karman_oop_rms_within_10_percent(flexible):
     y = lin.simulate(field, 20.0, position=(0.0, 0.0, 10.0), heading=np.pi)["y"][1:]
     ratio = np.std(y[:, lin.output_index["oop_right"]]) / np.std(nl[:, 0, 1])
     assert abs(ratio - 1.0) < 0.10
+
+
+def test_antisymmetric_gust_on_the_flexible_hale(flexible):
+    """The gust of test_spanwise (linear across the span, 0.25 m/s at the tips, 10 m
+    1 - cos) on the flexible HALE against the nonlinear model (FSI 1e-6), 6 s: antisymmetric
+    root OOP (right - left) / 2 (peak 0.63 N m: the free aircraft rolls away from it) and
+    roll rate (peak 0.0147 rad/s) of the committed three-station model within 5 % relative
+    RMS (item 39; measured 1.0 % and 0.07 %)."""
+    from linear_helpers import RollingGust
+
+    model, tr, lin = flexible
+    wind = RollingGust(0.25, 10.0, -5.0, 15.4)
+    from gustenv.sim import Simulation
+
+    sim = Simulation(model, wind, dt=0.025, trim_result=tr, position=(0.0, 0.0, 10.0),
+                     heading=np.pi, rate_limits=False, fsi_tol=1e-6)
+    ref = tr.root_loads()
+    loads, p = [], []
+    for _ in range(240):
+        loads.append(sim.step().root_loads - ref)
+        p.append(sim.flight_state()["omega_A"][0])
+    loads, p = np.array(loads), np.array(p)
+    y = lin.simulate(wind, 6.0, position=(0.0, 0.0, 10.0), heading=np.pi,
+                     mean_wind=np.zeros(3))["y"][1:]
+    i = lin.output_index
+    anti_nl = 0.5 * (loads[:, 0, 1] - loads[:, 1, 1])
+    anti = 0.5 * (y[:, i["oop_right"]] - y[:, i["oop_left"]])
+    assert np.abs(anti_nl).max() > 0.3 and np.abs(p).max() > 0.01     # N m, rad/s
+    assert _rel_rms(anti, anti_nl) < 0.05
+    assert _rel_rms(y[:, i["p"]], p) < 0.05

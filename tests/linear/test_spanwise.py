@@ -8,9 +8,8 @@ import pytest
 from gustenv.linear.spanwise import (expand_inputs, hat_basis, line_weights, parse_channel,
                                      projection, station_offsets)
 from gustenv.sim import Simulation
-from gustenv.wind import WindField
 
-from linear_helpers import DT
+from linear_helpers import DT, RollingGust
 
 
 def test_hat_basis_is_a_partition_of_unity_reproducing_linear_fields():
@@ -35,24 +34,6 @@ def test_hat_basis_is_a_partition_of_unity_reproducing_linear_fields():
     assert parse_channel("gust_left") == ("gust_left", None)
     with pytest.raises(ValueError, match="odd integer"):
         station_offsets(15.0, 4)
-
-
-class RollingGust(WindField):
-    """A frozen vertical 1 - cos gust of length ``length`` [m] starting at x = ``x0`` (met
-    flying along -x), linear across the span: ``w = amplitude * y / semispan`` (clipped to
-    +-amplitude), so the two wings meet opposite gusts."""
-
-    def __init__(self, amplitude, length, x0, semispan):
-        self.amplitude, self.length, self.x0, self.semispan = amplitude, length, x0, semispan
-
-    def velocity(self, points, t=0.0):
-        p = np.atleast_2d(np.asarray(points, dtype=float))
-        s = self.x0 - p[:, 0]
-        shape = np.where((s > 0) & (s < self.length),
-                         0.5 * (1 - np.cos(2 * np.pi * s / self.length)), 0.0)
-        out = np.zeros((p.shape[0], 3))
-        out[:, 2] = self.amplitude * shape * np.clip(p[:, 1] / self.semispan, -1.0, 1.0)
-        return out
 
 
 def test_antisymmetric_gust_rolls_the_aircraft_like_the_nonlinear_model(
