@@ -190,3 +190,33 @@ def test_reward_terms_are_the_nonlinear_envs(kwargs):
         assert r == pytest.approx(sum(ref.values()), rel=1e-12, abs=1e-15)
         if term or trunc:
             break
+
+
+def test_env_samples_a_spanwise_varying_field_on_the_gust_line(kwargs, small_linear):
+    """A frozen Kaimal plane (varies across the span): the env's step kernel (the field
+    sampled on the model's 17-point gust line and projected on its three stations) gives
+    ``LinearModel.simulate``'s root loads through the same field (same arithmetic, to
+    round-off as in test_env_reproduces_the_linear_model), and the field loads the wings
+    unequally (antisymmetric OOP (right - left) / 2: 0.42 N m RMS)."""
+    from gustenv.wind import kaimal
+
+    field = kaimal("severe", y=np.linspace(-20.0, 20.0, 17), z=np.linspace(4.0, 20.0, 9),
+                   duration=40.0, dt=0.25, seed=3)
+    env = gym.make(ENV_ID, turbulence=field, fidelity="linear", heading=np.pi, **kwargs)
+    env.reset(seed=0)
+    u = env.unwrapped
+    assert u._kind == 1 and u._line.shape == (17, 3)
+    loads = []
+    for _ in range(u.max_steps):
+        *_, term, trunc, info = env.step(np.zeros(3, np.float32))
+        loads.append(info["root_loads"].ravel() - u._trim_loads.ravel())
+        if term or trunc:
+            break
+    loads = np.array(loads)
+    sim = small_linear.simulate(field, len(loads) * DT, position=u._pos0, heading=np.pi)
+    rows = [small_linear.output_index[k] for k in ("torsion_right", "oop_right", "ip_right",
+                                                   "torsion_left", "oop_left", "ip_left")]
+    ref = sim["y"][1:, rows]
+    np.testing.assert_allclose(loads, ref, rtol=0, atol=1e-7 * np.abs(ref).max())
+    anti = 0.5 * (loads[:, 1] - loads[:, 4])
+    assert np.sqrt(np.mean(anti ** 2)) > 0.2
