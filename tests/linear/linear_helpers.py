@@ -11,11 +11,11 @@ SMALL = dict(wing_elements=(3, 1), fuselage_elements=1, fin_elements=1, tail_ele
 #: phugoid's period is ~18 s) at 200 steps per flight.
 DT = 0.1
 
-#: linearise() options of the small model: the env's controls and the vertical gust (three
-#: spanwise stations, the default); a tighter truncation bound than the default 5e-3 (chosen
+#: linearise() options of the small model: the env's controls and the vertical gust at three
+#: spanwise stations (the default five would add four flights); a tighter truncation bound than the default 5e-3 (chosen
 #: for the flexible HALE): at 5e-3 the small model's antisymmetric-gust error is 6.7 %,
 #: at 1e-4 1.2 % (tests/linear/test_spanwise.py).
-SMALL_LINEAR = dict(dt=DT, duration=20.0, rtol=1e-4,
+SMALL_LINEAR = dict(dt=DT, duration=20.0, rtol=1e-4, gust_stations=3,
                     inputs=("elevator", "aileron_left", "aileron_right", "gust_up"))
 
 

@@ -178,3 +178,29 @@ def test_modal_form_is_a_similarity_transform():
     assert np.allclose(T @ Am, A @ T, atol=1e-12) and Am.shape == (n, n)
     with pytest.raises(ValueError, match="condition number"):
         modal_form(np.array([[0.9, 1.0], [0.0, 0.9]]), np.ones((2, 1)), np.ones((1, 2)))
+
+
+def test_mode_names_follow_the_documented_rule():
+    """``LinearModel.eigen`` names by the scaled output shares and the mirror test (its
+    docstring): a pair that moves both wings' OOP equally is a symmetric wing bending, one
+    that twists the wings oppositely an antisymmetric wing torsion, one that moves airspeed
+    and forward speed a phugoid, whatever the outputs' units."""
+    from gustenv.linear.channels import OUTPUTS
+
+    def rot(r, th):
+        return r * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+
+    A = np.zeros((6, 6))
+    A[:2, :2], A[2:4, 2:4], A[4:, 4:] = rot(0.99, 0.2), rot(0.98, 0.5), rot(0.999, 0.01)
+    B = np.ones((6, 2))
+    C = np.zeros((len(OUTPUTS), 6))
+    i = {k: j for j, k in enumerate(OUTPUTS)}
+    C[i["oop_right"], 0] = C[i["oop_left"], 0] = 300.0                 # N m
+    C[i["torsion_right"], 2], C[i["torsion_left"], 2] = 20.0, -20.0
+    C[i["airspeed"], 4] = C[i["forward_speed"], 4] = 1.0               # m/s
+    A2, B2, C2, names = augment_kinematics(A, B, C, OUTPUTS, DT)
+    lin = LinearModel(A2, B2, C2, np.zeros((len(names), 2)), DT, ("elevator", "gust_up"),
+                      names, {"aero_order": 6, "airspeed": 10.0, "lead_distance": 0.0})
+    by_freq = sorted(lin.eigen(), key=lambda m: m.frequency)
+    assert [m.name for m in by_freq] == ["phugoid", "symmetric wing bending",
+                                        "antisymmetric wing torsion"]
