@@ -45,9 +45,12 @@ ERA_RTOL = 1e-5
 #: rtol sigma_1``, scaled units).
 ORDER_RTOL = 5e-3
 
-#: Spanwise gust stations of the default model (:mod:`gustenv.linear.spanwise`): right tip,
-#: centre, left tip — each wing's mean gust and its first moment.
-GUST_STATIONS = 3
+#: Spanwise gust stations of the default model (:mod:`gustenv.linear.spanwise`): tips, mid
+#: semispans and centre. Three (tips and centre) keep each wing's mean gust and first moment
+#: but miss most of the antisymmetric root bending that a Kaimal plane's small-scale w makes
+#: (docs/linear/README.md "Kaimal": antisymmetric OOP RMS ratio 0.12-0.16 with three, 0.68-0.86
+#: with five).
+GUST_STATIONS = 5
 
 #: Largest trim residual (force [N] / moment [N m]) accepted as a trim.
 TRIM_TOL = 1e-3

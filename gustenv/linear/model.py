@@ -24,22 +24,6 @@ from gustenv.wind import WindField
 
 __all__ = ["LinearModel", "Mode", "augment_kinematics", "lateral_drift"]
 
-#: Typical magnitudes used to weigh outputs when naming modes (loads [N m], angles [rad],
-#: rates [rad/s], speeds [m/s], tip heights [m]).
-_TYPICAL = {"torsion": 50.0, "oop": 500.0, "ip": 500.0, "vertical_speed": 1.0, "pitch": 0.05,
-            "roll": 0.05, "heading_rate": 0.05, "airspeed": 1.0, "alpha": 0.05,
-            "sideslip": 0.05, "p": 0.1, "q": 0.1, "r": 0.1, "tip_z": 0.2,
-            "forward_speed": 1.0, "lateral_speed": 1.0, "altitude": 1.0, "heading": 0.05,
-            "along_track": 1.0, "cross_track": 1.0}
-
-
-def _typical(name: str) -> float:
-    for key, v in _TYPICAL.items():
-        if name == key or name.startswith(key + "_"):
-            return v
-    return 1.0
-
-
 @dataclass(frozen=True)
 class Mode:
     """One eigenvalue of the linear model (one per complex-conjugate pair).
@@ -296,23 +280,54 @@ class LinearModel:
         return {"t": np.arange(n + 1) * self.dt, "y": y, "u": uu, "outputs": self.outputs}
 
     # ------------------------------------------------------------------ analysis
+    def output_scale(self) -> np.ndarray:
+        """Steady RMS of every output (p,) when all inputs are independent white sequences
+        of their identification pulse amplitude (1 deg controls, 0.5 m/s gusts): the
+        output covariance ``C W C^T`` with ``W = A W A^T + B S^2 B^T`` of the balanced
+        part; 1 for the kinematic outputs (which grow without bound)."""
+        if "_output_scale" not in self.__dict__:
+            from scipy.linalg import solve_discrete_lyapunov
+
+            from gustenv.linear.identification import DEFAULT_AMPLITUDES
+
+            na = int(self.info.get("aero_order", self.order))
+            amp = np.array([DEFAULT_AMPLITUDES[parse_channel(k)[0]] for k in self.inputs])
+            Bs = self.B[:na] * amp[None, :]
+            W = solve_discrete_lyapunov(self.A[:na, :na], Bs @ Bs.T)
+            Ca = self.C[:, :na]
+            var = np.einsum("ij,jk,ik->i", Ca, W, Ca)
+            self._output_scale = np.where(var > 0, np.sqrt(np.maximum(var, 0.0)), 1.0)
+        return self._output_scale
+
     def eigen(self) -> list:
         """The model's modes (one per conjugate pair; the kinematic integrators left out),
-        sorted by natural frequency; see :class:`Mode`."""
+        sorted by natural frequency; see :class:`Mode`.
+
+        Naming rule: the mode's output vector ``y = C v`` (v its eigenvector) is scaled by
+        each output's steady RMS (:meth:`output_scale`), so an output counts by how much
+        the mode moves it relative to how much it moves at all; its shares summed over the
+        groups structural (root loads, tip heights), longitudinal (airspeed, alpha, pitch,
+        q, vertical and forward speed) and lateral (roll, p, r, sideslip, heading rate,
+        lateral speed) pick the group (see ``_mode_name``). Symmetric vs antisymmetric: the
+        nearer of ``y`` to its mirror image ``+M y`` or ``-M y``
+        (:func:`~gustenv.linear.identification.mirror_matrix`: right and left swapped,
+        lateral quantities negated)."""
+        from gustenv.linear.identification import mirror_matrix
+
         na = int(self.info.get("aero_order", self.order))
         z, V = np.linalg.eig(self.A[:na, :na])
         Y = self.C[:, :na] @ V
-        scale = np.array([_typical(k) for k in self.outputs])
+        scale = self.output_scale()
+        M = mirror_matrix(self.outputs)
+        kinematic = np.array([k in dict(KINEMATIC) for k in self.outputs])
         modes = []
         for i in np.flatnonzero(z.imag >= -1e-12):
             s = np.log(complex(z[i])) / self.dt
             wn = abs(s)
-            share = np.abs(Y[:, i]) / scale
-            share = share / max(share.sum(), 1e-300)
+            ys = np.where(kinematic, 0.0, Y[:, i] / scale)
+            share = np.abs(ys) / max(np.abs(ys).sum(), 1e-300)
             part = {k: float(v) for k, v in zip(self.outputs, share)}
-            yr, yl = (Y[self.output_index[k], i] if k in self.output_index else 0.0
-                      for k in ("oop_right", "oop_left"))
-            symmetric = (yr * np.conj(yl)).real >= 0
+            symmetric = np.linalg.norm(ys - M @ ys) <= np.linalg.norm(ys + M @ ys)
             modes.append(Mode(_mode_name(part, s, symmetric), complex(z[i]), wn / (2 * np.pi),
                               abs(s.imag) / (2 * np.pi), -s.real / wn if wn > 0 else 0.0,
                               2 * np.pi / abs(s.imag) if abs(s.imag) > 1e-12 else math.inf,
