@@ -59,11 +59,20 @@ def main():
     t = DT * np.arange(len(Y))
     res = {"pulse_file": stem.name, "model_key": lin.info["key"]}
 
-    # the model's phugoid: the mode of 15-25 s period with the largest airspeed share
+    # the model's phugoid: of the modes of 15-25 s period, the one with the largest modal
+    # residue elevator -> airspeed, |C_v v_i| |(V^-1 B)_(i, elevator)| (what the elevator
+    # response is made of; output shares alone also pick weakly excited fit modes)
     modes = lin.eigen()
-    phug = max((m for m in modes if 15.0 < m.period < 25.0),
-               key=lambda m: m.participation["airspeed"])
-    res["model"] = {"phugoid": describe(continuous(phug.z))}
+    na = int(lin.info["aero_order"])
+    z, V = np.linalg.eig(lin.A[:na, :na])
+    residue = np.abs(lin.C[lin.output_index["airspeed"], :na] @ V) * \
+        np.abs(np.linalg.solve(V, lin.B[:na, lin.input_index["elevator"]]))
+    period = 2 * np.pi / np.maximum(np.abs(continuous(z).imag), 1e-12)
+    k = max((k for k in range(na) if 15.0 < period[k] < 25.0 and z[k].imag > 0),
+            key=lambda k: residue[k])
+    res["model"] = {"phugoid": describe(continuous(z[k])),
+                    "phugoid_residue_share_among_15_25_s_modes": float(
+                        residue[k] / residue[(period > 15.0) & (period < 25.0)].sum() * 2)}
 
     # phugoid by a damped-sinusoid fit of the airspeed response
     def model(tt, a, sig, w, ph, b, lam):
