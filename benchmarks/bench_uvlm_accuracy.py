@@ -1,7 +1,7 @@
 """Accuracy and cost of the coupled step's UVLM approximations against exact solves.
 
 Run: ``python benchmarks/bench_uvlm_accuracy.py [--steps 40] [--random-steps 60]
-[--numerics '{"far_field": {"opening": 0.5}}']`` (about a minute).
+[--numerics '{"far_field": {"opening": 0.5}}'] [--seeds 5]`` (about a minute per seed).
 
 Flies the flexible HALE through regular-case von Kármán turbulence twice per condition —
 with exact UVLM solves (``UVLMNumerics.exact()``) and with ``UVLMNumerics.coupled()``, its
@@ -11,7 +11,8 @@ and prints a markdown table: the largest difference of the wing-root moments fro
 run [N m] against their range, the wall time per step (median) and per UVLM solve (mean),
 FSI iterations and AIC factorisations. The scale of "small" is the FSI tolerance's own
 effect: the exact run at the default tolerance 1e-4 against one converged to 1e-6
-(``tolerance effect`` rows). Timing is secondary here (one run, no repeats); the
+(``tolerance effect`` rows). ``--seeds N`` repeats the random-command condition for N
+command sequences (seeds 3, 4, ...) and ends with the median and range over them. Timing is secondary here (one run, no repeats); the
 speed figures come from ``bench_sim.py``.
 """
 
@@ -72,6 +73,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--random-steps", type=int, default=60)
+    ap.add_argument("--seeds", type=int, default=1, help="random-command sequences")
     ap.add_argument("--numerics", default="{}",
                     help="JSON {strategy: {field: value}} updating UVLMNumerics.coupled()")
     args = ap.parse_args()
@@ -86,20 +88,24 @@ def main():
         part = getattr(opts, key)
         opts = replace(opts, **{key: replace(part, **fields) if isinstance(fields, dict)
                                 else fields})
-    rows = []
-    for label, steps, rnd in (("open loop", args.steps, False),
-                              ("random commands", args.random_steps, True)):
+    rows, errors = [], {}
+    conditions = [("open loop", args.steps, False, 3)] + [
+        (f"random commands, seed {seed}", args.random_steps, True, seed)
+        for seed in range(3, 3 + args.seeds)]
+    for label, steps, rnd, seed in conditions:
         if steps <= 0:
             continue
-        exact = fly(model, tr, exact_num, steps, rnd)
-        converged = fly(model, tr, exact_num, steps, rnd, fsi_tol=1e-6)
-        approx = fly(model, tr, opts, steps, rnd)
+        exact = fly(model, tr, exact_num, steps, rnd, seed)
+        converged = fly(model, tr, exact_num, steps, rnd, seed, fsi_tol=1e-6)
+        approx = fly(model, tr, opts, steps, rnd, seed)
         span = np.ptp(exact[0], axis=0)
         for name, run, ref in (("exact, FSI 1e-6 (tolerance effect)", converged, exact),
                                ("exact", exact, None), ("numerics", approx, exact)):
+            err = None if ref is None else np.abs(run[0] - ref[0]).max()
+            if rnd and err is not None:
+                errors.setdefault(name, []).append(err)
             rows.append([
-                label, name,
-                "—" if ref is None else f"{np.abs(run[0] - ref[0]).max():.3f}",
+                label, name, "—" if err is None else f"{err:.3f}",
                 f"{span[:, 2].max():.0f} / {span[:, 1].max():.0f}",
                 f"{statistics.median(run[1]) * 1e3:.1f}",
                 f"{np.mean(run[2]) * 1e3:.2f}",
@@ -109,6 +115,10 @@ def main():
     print(table(rows, ["condition", "run", "max |d root moment| [N m]",
                        "range IP / OOP [N m]", "ms / step (median)", "ms / UVLM solve (mean)",
                        "FSI its", "factorisations"]))
+    if len(errors.get("numerics", [])) > 1:
+        print(f"\nRandom commands over {args.seeds} seeds, max |d root moment| [N m]: "
+              + "; ".join(f"{name}: median {np.median(e):.3f}, range {min(e):.3f}-"
+                          f"{max(e):.3f}" for name, e in errors.items()))
 
 
 if __name__ == "__main__":

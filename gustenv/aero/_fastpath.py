@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["kabsch_rotation", "rigid_reference", "rigid_fit", "force_points",
+__all__ = ["kabsch_rotation", "rigid_reference", "rigid_fit", "force_points", "dist2",
            "max_displacement", "moved_points", "rotated_sum", "known_rhs", "force_velocity"]
 
 _OPTS = dict(cache=True, fastmath=False, error_model="numpy")
@@ -41,13 +41,13 @@ def _centroid(verts):
 
 
 @njit(inline="always", **_OPTS)
-def _distance(verts, a, b):
-    """|verts[a] − verts[b]|."""
-    s = 0.0
-    for x in range(3):
-        e = verts[a, x] - verts[b, x]
-        s += e * e
-    return np.sqrt(s)
+def dist2(verts, a, b):
+    """Squared distance [m²] between vertices a and b of coordinate-major ``verts`` (3, n)."""
+    d2 = 0.0
+    for c in range(3):
+        e = verts[c, b] - verts[c, a]
+        d2 += e * e
+    return d2
 
 
 @njit(**_OPTS)
@@ -72,7 +72,7 @@ def rigid_reference(verts, probe):
     d = np.empty((k, k))
     for a in range(k):
         for b in range(k):
-            d[a, b] = _distance(verts, probe[a], probe[b])
+            d[a, b] = np.sqrt(dist2(verts.T, probe[a], probe[b]))
     return y, r, extent, d
 
 
@@ -88,7 +88,7 @@ def rigid_fit(verts, probe, probe_d, ref, ref_r, tol):
     rot = np.eye(3)
     for a in range(k):
         for b in range(k):
-            if abs(_distance(verts, probe[a], probe[b]) - probe_d[a, b]) > tol:
+            if abs(np.sqrt(dist2(verts.T, probe[a], probe[b])) - probe_d[a, b]) > tol:
                 return np.inf, rot
     c = _centroid(verts)
     h = np.zeros((3, 3))

@@ -1,16 +1,14 @@
-"""Numba kernels of the vortex lattice: Biot–Savart of straight segments and the AIC.
+"""Numba kernels of the vortex lattice: the Biot–Savart law of a straight segment, and the
+velocity matrix of vortex rings laid out as grids (the AIC is its normal component).
 
 The segment law is written once, :func:`segment_law` (generic over float64 and float32);
-the segment-list kernels, the blocked grid kernels here and the far-wake kernel of
-:mod:`gustenv.aero.farfield` all call it. Every kernel takes flat float64 arrays (no Python
-objects), works on a whole batch of targets
-and sources in one call, and is compiled once per machine (``cache=True``). Sources are laid
-out coordinate-major, (3, ns), and the inner loop over sources is branch-free, so LLVM
-vectorises it (``fastmath``, ``error_model="numpy"``: no zero-division checks). The vortex lattice
-is described by *unique straight segments* (each shared edge of two rings appears once), each
-with the two rings that own it with a + and a − sign (index −1 when there is none); see
-:func:`gustenv.aero.lattice.grid_segments`. The slow, obviously-correct NumPy reference that
-the tests compare these kernels against is :mod:`gustenv.aero._reference`.
+the blocked grid kernels here and the far-wake kernel of :mod:`gustenv.aero.farfield` call
+it. The kernels take flat arrays (no Python objects), work on blocks of :data:`BLOCK`
+targets, evaluate every segment of a grid (each edge shared by two rings) once per block,
+and are compiled once per machine (``cache=True``); the inner loop over a block is
+branch-free, so LLVM vectorises it (``fastmath``, ``error_model="numpy"``). The slow,
+obviously-correct NumPy references the tests compare them against are
+:mod:`gustenv.aero._reference`.
 
 Vortex core
 -----------
@@ -29,8 +27,7 @@ import numpy as np
 from numba import njit
 
 __all__ = ["segment_law", "block_segment", "accumulate_segments", "BLOCK",
-           "induced_velocity", "normalwash_matrix",
-           "grid_normalwash_blocked", "grid_ring_velocity_blocked"]
+           "grid_ring_velocity_blocked"]
 
 _INV_4PI = 1.0 / (4.0 * np.pi)
 
@@ -41,7 +38,7 @@ _OPTS = dict(cache=True, fastmath=True, error_model="numpy")
 BLOCK = 16
 
 
-@njit(inline="always", **_OPTS)
+@njit(**_OPTS)
 def segment_law(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, g, cut, smooth, core, zero):
     """The Biot–Savart law of a straight vortex segment a → b at a point p — the one
     implementation every evaluator calls, in the dtype of its arguments (float64 or float32).
@@ -70,25 +67,7 @@ def segment_law(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, g, cut, smooth, core, zero
     return k, cx, cy, cz
 
 
-@njit(inline="always", **_OPTS)
-def _segment(px, py, pz, ax, ay, az, bx, by, bz, core, rc4):
-    """:func:`segment_law` of a unit segment a→b at p (float64): (k, cx, cy, cz)."""
-    r1x = px - ax
-    r1y = py - ay
-    r1z = pz - az
-    r2x = px - bx
-    r2y = py - by
-    r2z = pz - bz
-    dx = bx - ax
-    dy = by - ay
-    dz = bz - az
-    l2 = dx * dx + dy * dy + dz * dz
-    return segment_law(r1x, r1y, r1z, np.sqrt(r1x * r1x + r1y * r1y + r1z * r1z),
-                       r2x, r2y, r2z, np.sqrt(r2x * r2x + r2y * r2y + r2z * r2z),
-                       _INV_4PI, core * core * l2, rc4 * l2 * l2, core, 0.0)
-
-
-@njit(inline="always", **_OPTS)
+@njit(**_OPTS)
 def block_segment(R, a, b, j, g, cut, smooth, core, zero):
     """:func:`segment_law` of the segment a → b at target j of a block, whose relative
     vectors (x, y, z, |r|) from every vertex are ``R`` (nv, 4, BLOCK) in the evaluation
@@ -97,7 +76,7 @@ def block_segment(R, a, b, j, g, cut, smooth, core, zero):
                        R[b, 1, j], R[b, 2, j], R[b, 3, j], g, cut, smooth, core, zero)
 
 
-@njit(inline="always", **_OPTS)
+@njit(**_OPTS)
 def accumulate_segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
     """Add the velocity of the segments a → a + step, a in [a0, a1) (circulation ga[a],
     cut-off la[a] = core² l², smooth core lr[a] = rc⁴ l⁴), at one block of targets to
@@ -123,127 +102,33 @@ def accumulate_segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, u
 
 
 @njit(**_OPTS)
-def induced_velocity(targets, seg_a, seg_b, gamma, core, rc4, out):
-    """Velocity induced at the targets by straight vortex segments, accumulated into ``out``.
-
-    Parameters
-    ----------
-    targets : (nt, 3) float64
-        Evaluation points [m], any frame (the same as the segments).
-    seg_a, seg_b : (3, ns) float64
-        Start and end points of each segment [m], coordinate-major; circulation is positive
-        from a to b.
-    gamma : (ns,) float64
-        Circulation of each segment [m²/s].
-    core : float
-        Cut-off radius [m] (see the module docstring).
-    rc4 : float
-        Fourth power of the smooth-core radius [m⁴] (0: hard cut-off only).
-    out : (nt, 3) float64
-        Velocity [m/s] added to in place.
-    """
-    nt = targets.shape[0]
-    ns = seg_a.shape[1]
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        ux = 0.0
-        uy = 0.0
-        uz = 0.0
-        for s in range(ns):
-            k, cx, cy, cz = _segment(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
-                                     seg_b[0, s], seg_b[1, s], seg_b[2, s], core, rc4)
-            k *= gamma[s]
-            ux += k * cx
-            uy += k * cy
-            uz += k * cz
-        out[t, 0] += ux
-        out[t, 1] += uy
-        out[t, 2] += uz
-
-
-@njit(**_OPTS)
-def normalwash_matrix(targets, normals, seg_a, seg_b, ring_p, ring_m, core, rc4, out):
-    """Aerodynamic influence coefficients of vortex rings, accumulated into ``out``.
-
-    ``out[t, r]`` gains the normal velocity (along ``normals[t]``) induced at ``targets[t]`` by
-    ring ``r`` carrying unit circulation. Each unique segment ``s`` is evaluated once and
-    credited to ring ``ring_p[s]`` with + and to ring ``ring_m[s]`` with − (−1: no ring).
-
-    Parameters
-    ----------
-    targets, normals : (nt, 3) float64
-        Collocation points [m] and unit normals there.
-    seg_a, seg_b : (3, ns) float64
-        Segment ends [m], coordinate-major.
-    ring_p, ring_m : (ns,) int64
-        Owning rings (columns of ``out``) or −1.
-    core : float
-        Cut-off radius [m].
-    rc4 : float
-        Fourth power of the smooth-core radius [m⁴] (0: hard cut-off only).
-    out : (nt, nr) float64
-        AIC [1/m] (normal velocity per unit circulation), added to in place.
-
-    Returns
-    -------
-    hit : int
-        ``t * ns + s`` of the first target lying within ``core`` of segment ``s`` itself
-        (between its ends): a crossing or coincident surface. −1 if none.
-    """
-    nt = targets.shape[0]
-    ns = seg_a.shape[1]
-    w = np.empty(ns)
-    hit = -1
-    for t in range(nt):
-        px = targets[t, 0]
-        py = targets[t, 1]
-        pz = targets[t, 2]
-        nx = normals[t, 0]
-        ny = normals[t, 1]
-        nz = normals[t, 2]
-        zero = 0
-        for s in range(ns):
-            k, cx, cy, cz = _segment(px, py, pz, seg_a[0, s], seg_a[1, s], seg_a[2, s],
-                                     seg_b[0, s], seg_b[1, s], seg_b[2, s], core, rc4)
-            w[s] = k * (cx * nx + cy * ny + cz * nz)
-            zero += k == 0.0
-        for s in range(ns):
-            p = ring_p[s]
-            m = ring_m[s]
-            if p >= 0:
-                out[t, p] += w[s]
-            if m >= 0:
-                out[t, m] -= w[s]
-        if zero and hit < 0:
-            hit = _on_segment(px, py, pz, seg_a, seg_b, core, t)
-    return hit
-
-
-@njit(**_OPTS)
-def _on_segment(px, py, pz, seg_a, seg_b, core, t):
-    """``t * ns + s`` for the first segment s that passes within ``core`` of p, else −1."""
-    for s in range(seg_a.shape[1]):
-        if _near(px - seg_a[0, s], py - seg_a[1, s], pz - seg_a[2, s], px - seg_b[0, s],
-                 py - seg_b[1, s], pz - seg_b[2, s], core):
-            return t * seg_a.shape[1] + s
+def _crossing(R, zero, nb, t0, vert_off, rows, cols, core):
+    """First target t0 + j (j < nb) of a block with a cut-off pair (``zero[j]`` > 0) that
+    lies within ``core`` of a segment between its ends (relative vectors R), else −1."""
+    for j in range(nb):
+        if zero[j] == 0.0:
+            continue
+        for g in range(rows.shape[0]):
+            st = cols[g] + 1
+            for i in range(rows[g] + 1):
+                for c in range(cols[g] + 1):
+                    a = vert_off[g] + i * st + c
+                    for b in (a + 1 if c < cols[g] else -1, a + st if i < rows[g] else -1):
+                        if b < 0:
+                            continue
+                        dx = R[a, 0, j] - R[b, 0, j]
+                        dy = R[a, 1, j] - R[b, 1, j]
+                        dz = R[a, 2, j] - R[b, 2, j]
+                        l2 = dx * dx + dy * dy + dz * dz
+                        u = (R[a, 0, j] * dx + R[a, 1, j] * dy + R[a, 2, j] * dz) / l2 \
+                            if l2 > 0.0 else 0.0
+                        u = min(max(u, 0.0), 1.0)
+                        ex = R[a, 0, j] - u * dx
+                        ey = R[a, 1, j] - u * dy
+                        ez = R[a, 2, j] - u * dz
+                        if ex * ex + ey * ey + ez * ez <= core * core:
+                            return t0 + j
     return -1
-
-
-@njit(inline="always", **_OPTS)
-def _near(r1x, r1y, r1z, r2x, r2y, r2z, core):
-    """Is the target (at r1 from a, r2 from b) within ``core`` of the segment a–b itself?"""
-    dx = r1x - r2x
-    dy = r1y - r2y
-    dz = r1z - r2z
-    l2 = dx * dx + dy * dy + dz * dz
-    u = (r1x * dx + r1y * dy + r1z * dz) / l2 if l2 > 0.0 else 0.0
-    u = min(max(u, 0.0), 1.0)
-    ex = r1x - u * dx
-    ey = r1y - u * dy
-    ez = r1z - u * dz
-    return ex * ex + ey * ey + ez * ez <= core * core
 
 
 @njit(**_OPTS)
@@ -294,29 +179,31 @@ def _block_vectors(targets, t0, vx, vy, vz, R, tp):
     return nb
 
 
-@njit(inline="always", **_OPTS)
-def _block_normalwash(R, N, a0, a1, step, cut, smooth, core, w, zero):
-    """Normal-wash of the unit segments a -> a + step, a in [a0, a1), at one block of
-    targets (normals N (3, BLOCK)) into w (nv, BLOCK); counts cut-off pairs in zero."""
+@njit(**_OPTS)
+def _block_segment_velocity(R, a0, a1, step, cut, smooth, core, w, zero):
+    """Velocity per unit circulation of the segments a -> a + step, a in [a0, a1), at one
+    block of targets, into w (nv, 3, BLOCK); counts cut-off pairs per target in ``zero``."""
     for a in range(a0, a1):
         for j in range(BLOCK):
             k, cx, cy, cz = block_segment(R, a, a + step, j, _INV_4PI, cut[a], smooth[a], core,
                                           0.0)
-            w[a, j] = k * (cx * N[0, j] + cy * N[1, j] + cz * N[2, j])
+            w[a, 0, j] = k * cx
+            w[a, 1, j] = k * cy
+            w[a, 2, j] = k * cz
             zero[j] += 1.0 if k == 0.0 else 0.0
 
 
 @njit(**_OPTS)
-def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_off, core, rc4,
-                            out):
-    """AIC of unit-circulation rings laid out as grids, overwritten into ``out`` (nt, nr) [1/m].
+def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, core, rc4,
+                               out_vel_t):
+    """Velocity per unit circulation of vortex rings laid out as grids, overwritten into
+    ``out_vel_t`` (nr, 3, nt) [1/m] (ring, component, target).
 
-    Surface g has (rows[g]+1) × (cols[g]+1) ring vertices, flat and row-major from
+    Grid g has (rows[g]+1) × (cols[g]+1) ring vertices, flat and row-major from
     ``vert_off[g]`` in ``verts`` (3, nv) [m], and rows[g] × cols[g] rings numbered from
-    ``ring_off[g]``; ``out[t, r]`` is the velocity along
-    ``normals[t]`` induced at ``targets[t]`` by ring r of unit circulation. Per block of 16
-    targets each segment's normal-wash is computed once and every ring gathers its four
-    sides (leading +, trailing −, outer side +, inner side −).
+    ``ring_off[g]``. Per block of 16 targets each segment is evaluated once and every ring
+    gathers its four sides (leading +, trailing −, outer side +, inner side −), 16
+    contiguous targets at a time.
 
     Returns
     -------
@@ -328,85 +215,19 @@ def grid_normalwash_blocked(targets, normals, verts, vert_off, rows, cols, ring_
     cs, ss, cc, sc = _grid_cutoffs(verts, vert_off, rows, cols, core, rc4)
     R = np.empty((nv, 4, BLOCK))
     tp = np.empty((3, BLOCK))
-    N = np.empty((3, BLOCK))
-    ws = np.zeros((nv, BLOCK))
-    wc = np.zeros((nv, BLOCK))
+    S = np.zeros((nv, 3, BLOCK))
+    H = np.zeros((nv, 3, BLOCK))
     zero = np.empty(BLOCK)
     hit = -1
     for t0 in range(0, targets.shape[0], BLOCK):
         nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
-        for j in range(BLOCK):
-            jj = t0 + j if j < nb else t0
-            N[0, j] = normals[jj, 0]
-            N[1, j] = normals[jj, 1]
-            N[2, j] = normals[jj, 2]
-            zero[j] = 0.0
+        zero[:] = 0.0
         if nv > 1:
-            _block_normalwash(R, N, 0, nv - 1, 1, cs, ss, core, ws, zero)
-        for g in range(rows.shape[0]):
-            st = cols[g] + 1
-            _block_normalwash(R, N, vert_off[g], vert_off[g] + rows[g] * st, st, cc, sc, core,
-                              wc, zero)
-        for j in range(nb):
-            t = t0 + j
-            for g in range(rows.shape[0]):
-                st = cols[g] + 1
-                for i in range(rows[g]):
-                    a0 = vert_off[g] + i * st
-                    r0 = ring_off[g] + i * cols[g]
-                    for c in range(cols[g]):
-                        a = a0 + c
-                        out[t, r0 + c] = ws[a, j] - ws[a + st, j] + wc[a + 1, j] - wc[a, j]
-            if zero[j] > 0.0 and hit < 0:
-                for g in range(rows.shape[0]):
-                    st = cols[g] + 1
-                    for i in range(rows[g] + 1):
-                        for c in range(cols[g] + 1):
-                            a = vert_off[g] + i * st + c
-                            if c < cols[g] and _near(R[a, 0, j], R[a, 1, j], R[a, 2, j],
-                                                     R[a + 1, 0, j], R[a + 1, 1, j],
-                                                     R[a + 1, 2, j], core):
-                                hit = t
-                            if i < rows[g] and _near(R[a, 0, j], R[a, 1, j], R[a, 2, j],
-                                                     R[a + st, 0, j], R[a + st, 1, j],
-                                                     R[a + st, 2, j], core):
-                                hit = t
-    return hit
-
-
-@njit(inline="always", **_OPTS)
-def _block_segment_velocity(R, a0, a1, step, cut, smooth, core, w):
-    """Velocity per unit circulation of the segments a -> a + step, a in [a0, a1), at one
-    block of targets, into w (nv, 3, BLOCK)."""
-    for a in range(a0, a1):
-        for j in range(BLOCK):
-            k, cx, cy, cz = block_segment(R, a, a + step, j, _INV_4PI, cut[a], smooth[a], core,
-                                          0.0)
-            w[a, 0, j] = k * cx
-            w[a, 1, j] = k * cy
-            w[a, 2, j] = k * cz
-
-
-@njit(**_OPTS)
-def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, core, rc4,
-                               out_vel_t):
-    """Velocity per unit ring circulation (layout of :func:`grid_normalwash_blocked`),
-    overwritten into ``out_vel_t`` (nr, 3, nt) [1/m] (ring, component, target), vectorised
-    over blocks of 16 targets (the ring gather writes 16 contiguous targets at a time)."""
-    nv = verts.shape[1]
-    cs, ss, cc, sc = _grid_cutoffs(verts, vert_off, rows, cols, core, rc4)
-    R = np.empty((nv, 4, BLOCK))
-    tp = np.empty((3, BLOCK))
-    S = np.zeros((nv, 3, BLOCK))
-    H = np.zeros((nv, 3, BLOCK))
-    for t0 in range(0, targets.shape[0], BLOCK):
-        nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
-        if nv > 1:
-            _block_segment_velocity(R, 0, nv - 1, 1, cs, ss, core, S)
+            _block_segment_velocity(R, 0, nv - 1, 1, cs, ss, core, S, zero)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
             _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, cc, sc,
-                                    core, H)
+                                    core, H, zero)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
             for i in range(rows[g]):
@@ -424,3 +245,6 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
                             for j in range(nb):
                                 out_vel_t[r0 + c, x, t0 + j] = (S[a, x, j] - S[b, x, j]
                                                                 + H[a + 1, x, j] - H[a, x, j])
+        if hit < 0:
+            hit = _crossing(R, zero, nb, t0, vert_off, rows, cols, core)
+    return hit

@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 
 from gustenv.aero.forces import AeroResult
-from gustenv.aero.circulation import segment_gamma
 from gustenv.aero.lattice import Lattice, cross, grid_segments
 
-__all__ = ["segment_velocity_reference", "ring_velocity_reference", "ring_aic_reference",
+__all__ = ["segment_velocity_reference", "segments_velocity_reference", "segment_gamma",
+           "ring_velocity_reference", "ring_aic_reference",
            "compute_loads_reference", "station_loads_reference", "wake_segments",
            "far_wake_segments"]
 
@@ -39,6 +39,38 @@ def segment_velocity_reference(targets, a, b, gamma, core, rc=0.0):
         h2 = c2 / (r0 @ r0)
         v *= (h2 / np.sqrt(h2**2 + rc**4))[:, None]
     return v
+
+
+def segments_velocity_reference(targets, seg_a, seg_b, gamma, core, out=None, rc=0.0):
+    """Velocity [m/s] (nt, 3) at ``targets`` of segments ``seg_a → seg_b`` (ns, 3) [m] with
+    circulations ``gamma`` (ns,), added to ``out``: the law of
+    :func:`gustenv.aero._kernels.segment_law` (cancellation-free beside a segment), summed
+    one segment at a time over all targets."""
+    out = np.zeros((targets.shape[0], 3)) if out is None else out
+    for a, b, g in zip(seg_a, seg_b, gamma):
+        r1, r2 = targets - a, targets - b
+        n1, n2 = np.linalg.norm(r1, axis=1), np.linalg.norm(r2, axis=1)
+        c = np.cross(r1, r2)
+        c2 = np.einsum("ij,ij->i", c, c)
+        dot = np.einsum("ij,ij->i", r1, r2)
+        nn = n1 * n2
+        beside = dot < 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            k = np.where(beside, (n1 + n2) * (nn - dot) / (nn * c2),
+                         (n1 + n2) / (nn * (nn + dot))) * g / (4 * np.pi)
+        l2 = (b - a) @ (b - a)
+        k = np.where((c2 > core**2 * l2) & (np.minimum(n1, n2) > core), k, 0.0)
+        if rc > 0:
+            k = k * c2 / np.sqrt(c2 * c2 + rc**4 * l2 * l2)
+        out += k[:, None] * c
+    return out
+
+
+def segment_gamma(ring_p: np.ndarray, ring_m: np.ndarray, gamma: np.ndarray) -> np.ndarray:
+    """Net circulation ``Γ[ring_p] − Γ[ring_m]`` of every segment (−1 entries count as 0)."""
+    gp = np.where(ring_p >= 0, gamma[np.maximum(ring_p, 0)], 0.0)
+    gm = np.where(ring_m >= 0, gamma[np.maximum(ring_m, 0)], 0.0)
+    return gp - gm
 
 
 def ring_velocity_reference(targets, rings, gamma, core, rc=0.0):
@@ -116,8 +148,9 @@ def station_loads_reference(result, name: str, points=None) -> tuple:
 
 def wake_segments(wakes) -> tuple:
     """Unique segments (ns, 3), (ns, 3) [m] and net circulations (ns,) [m²/s] of all
-    :class:`~gustenv.aero.wake.Wake` s: the segment form of the wake, for the segment kernels
-    (the solver packs it as ring grids, :func:`gustenv.aero.farfield.pack_far_wake`)."""
+    :class:`~gustenv.aero.wake.Wake` s: the segment form of the wake, for
+    :func:`segments_velocity_reference` (the solver packs it as ring grids,
+    :func:`gustenv.aero.farfield.pack_far_wake`)."""
     sa, sb, sg = [], [], []
     for w in wakes:
         if w.rows == 0:

@@ -5,67 +5,66 @@ No-penetration at every collocation point (frame G)::
     Σ_r A[c, r] Γ_r = −(V_bg − V_body + V_wake) · n_c
 
 with ``A`` the normal velocity induced at collocation point c by ring r of unit circulation.
-In a *steady* solve the Kutta condition is folded into ``A``: each wake strip carries its
-trailing-edge ring's circulation, so its influence is added to that ring's column.
+In a *steady* solve the Kutta condition is folded into ``A``: each wake strip ring carries its
+trailing-edge ring's circulation, so its influence is added to that ring's column
+(:class:`SteadyStrip`).
 """
 
 from __future__ import annotations
 
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
 from scipy.linalg.lapack import dgetrs as _getrs
 
 from gustenv.aero import _fastpath, _kernels
-from gustenv.aero.lattice import Lattice, grid_segments
+from gustenv.aero.farfield import _grid_layout
+from gustenv.aero.lattice import Lattice
 
-__all__ = ["BoundSystem", "DirectBound", "segment_gamma", "velocity_from_segments",
-           "wake_strip_segments"]
-
-
-def segment_gamma(ring_p: np.ndarray, ring_m: np.ndarray, gamma: np.ndarray) -> np.ndarray:
-    """Net circulation ``Γ[ring_p] − Γ[ring_m]`` of every segment (−1 entries count as 0)."""
-    gp = np.where(ring_p >= 0, gamma[np.maximum(ring_p, 0)], 0.0)
-    gm = np.where(ring_m >= 0, gamma[np.maximum(ring_m, 0)], 0.0)
-    return gp - gm
+__all__ = ["BoundSystem", "DirectBound", "SteadyStrip", "steady_strip", "ring_velocities",
+           "normalwash"]
 
 
-def _cm(points: np.ndarray) -> np.ndarray:
-    """(n, 3) -> coordinate-major (3, n) contiguous copy, the kernels' source layout."""
-    return np.ascontiguousarray(points.T)
+class SteadyStrip(NamedTuple):
+    """The wake of a steady solve as ring grids for the blocked kernels: one straight ring
+    per trailing-edge panel, from the trailing-edge ring line to the far ends (G), folded
+    into the column of that panel's ring ``te``."""
+
+    verts: np.ndarray      #: (3, nv) vertices [m], surface by surface, rows (TE line, ends)
+    off: np.ndarray        #: (n_surf,) first vertex of each strip
+    rows: np.ndarray       #: (n_surf,) ones
+    cols: np.ndarray       #: (n_surf,) trailing-edge panels N of each surface
+    ring_off: np.ndarray   #: (n_surf,) first strip ring of each surface
+    te: np.ndarray         #: (sum N,) the bound ring owning each strip ring
 
 
-def velocity_from_segments(targets, seg_a, seg_b, gamma, core, out=None,
-                           rc: float = 0.0) -> np.ndarray:
-    """Velocity [m/s] (nt, 3) at ``targets`` induced by segments; zero-circulation ones skipped.
-
-    ``core`` is the hard cut-off radius [m], ``rc`` the smooth (Vatistas) core radius [m].
-    """
-    if out is None:
-        out = np.zeros((targets.shape[0], 3))
-    keep = gamma != 0.0
-    if keep.any() and targets.shape[0]:
-        if not keep.all():
-            seg_a, seg_b, gamma = seg_a[keep], seg_b[keep], gamma[keep]
-        _kernels.induced_velocity(np.ascontiguousarray(targets), _cm(seg_a), _cm(seg_b),
-                                  np.ascontiguousarray(gamma), float(core), float(rc) ** 4, out)
-    return out
+def steady_strip(lattice: Lattice, te_lines, ends) -> SteadyStrip:
+    """The :class:`SteadyStrip` from each surface's trailing-edge ring line ``te_lines[k]``
+    to ``ends[k]`` ((N+1, 3) each, G [m])."""
+    lay = _grid_layout(tuple((1, s.n) for s in lattice.surfaces))
+    verts = np.concatenate([np.concatenate([t, e]) for t, e in zip(te_lines, ends)])
+    # ring_off writable like a lattice's offsets: one numba specialisation of the kernels
+    return SteadyStrip(np.ascontiguousarray(verts.T), lay["off"], lay["rows"], lay["cols"],
+                       np.array(lay["goff"]), np.concatenate(lattice.geometry.te_rings))
 
 
-def wake_strip_segments(lattice: Lattice, te_lines, ends):
-    """Segments of one straight wake ring per trailing-edge panel, owned by the TE rings."""
-    sa, sb, rp, rm = [], [], [], []
-    for k, s in enumerate(lattice.surfaces):
-        te = lattice.geometry.te_rings[k]
-        verts = np.stack([te_lines[k], ends[k]]).reshape(-1, 3)
-        ia, ib, p_, m_, *_ = grid_segments(1, s.n)
-        sa.append(verts[ia])
-        sb.append(verts[ib])
-        rp.append(np.where(p_ >= 0, te[np.maximum(p_, 0)], -1))
-        rm.append(np.where(m_ >= 0, te[np.maximum(m_, 0)], -1))
-    cat = np.concatenate
-    return (np.ascontiguousarray(cat(sa)), np.ascontiguousarray(cat(sb)), cat(rp), cat(rm))
+def ring_velocities(targets, verts, off, rows, cols, ring_off, core, rc4) -> tuple:
+    """(v, hit): velocity v (nr, 3, nt) [1/m] at ``targets`` (nt, 3) [m] per unit
+    circulation of rings laid out as grids, and the first target on a segment (−1: none)
+    (:func:`~gustenv.aero._kernels.grid_ring_velocity_blocked`)."""
+    out = np.empty((int(ring_off[-1] + rows[-1] * cols[-1]), 3, targets.shape[0]))
+    hit = _kernels.grid_ring_velocity_blocked(targets, verts, off, rows, cols, ring_off, core,
+                                              rc4, out)
+    return out, hit
+
+
+def normalwash(targets, normals, *grids) -> tuple:
+    """(A, hit): the normal-wash A (nt, nr) [1/m] along ``normals`` (nt, 3) of unit-circulation
+    rings at ``targets``; ``grids`` and ``hit`` as :func:`ring_velocities`."""
+    v, hit = ring_velocities(targets, *grids)
+    return np.einsum("rxt,tx->tr", v, normals), hit
 
 
 @lru_cache(maxsize=16)
@@ -186,22 +185,18 @@ class BoundSystem:
 
     def _assemble(self, lattice: Lattice, strip):
         g = lattice.geometry
-        nb = lattice.n_panels
         last = self._last_aic
         if (strip is None and last is not None and last[0].shape == g.ring_verts.shape
                 and np.array_equal(last[0], g.ring_verts)):
             return last[1]                  # the same geometry as the last assembly
         self.assemblies += 1
-        aic = np.empty((nb, nb))
-        hit = _kernels.grid_normalwash_blocked(g.colloc, g.normals, g.ring_verts, g.grid_off,
-                                               g.grid_rows, g.grid_cols, g.offsets[:-1],
-                                               self.core, self.rc4, aic)
+        aic, hit = normalwash(g.colloc, g.normals, g.ring_verts, g.grid_off, g.grid_rows,
+                              g.grid_cols, g.offsets[:-1], self.core, self.rc4)
         if hit >= 0:
             self._raise_crossing(lattice, int(hit))
         if strip is not None:
-            sa, sb, rp, rm = wake_strip_segments(lattice, *strip)
-            _kernels.normalwash_matrix(g.colloc, g.normals, _cm(sa), _cm(sb), rp, rm, self.core,
-                                       self.rc4, aic)
+            aic[:, strip.te] += normalwash(g.colloc, g.normals, *strip[:5], self.core,
+                                           self.rc4)[0]
             self._last_aic = None
         else:
             self._last_aic = (g.ring_verts.copy(), aic)
@@ -230,17 +225,21 @@ class BoundSystem:
         self._bvel, self._vel_ref = self._velocity_matrix(lattice), ref
 
     def _velocity_matrix(self, lattice: Lattice) -> np.ndarray:
-        """(nb, 3 * nf) velocity at the non-trailing segment midpoints per unit ring Γ:
+        """(nb, 3 * nf) velocity at the force points per unit ring Γ:
         ``(gamma @ m).reshape(3, nf).T`` is the bound-induced velocity there (nf, 3)."""
         g = lattice.geometry
-        force = ~g.trailing
-        mids = np.ascontiguousarray(0.5 * (g.seg_a[force] + g.seg_b[force]))
-        nb = lattice.n_panels
-        bvel = np.empty((nb, 3, mids.shape[0]))
-        _kernels.grid_ring_velocity_blocked(mids, g.ring_verts, g.grid_off, g.grid_rows,
-                                            g.grid_cols, g.offsets[:-1], self.core, self.rc4,
-                                            bvel)
-        return bvel.reshape(nb, -1)
+        v, _ = ring_velocities(g.force_points, g.ring_verts, g.grid_off, g.grid_rows,
+                               g.grid_cols, g.offsets[:-1], self.core, self.rc4)
+        return v.reshape(v.shape[0], -1)
+
+    def steady_velocity(self, lattice: Lattice, gamma: np.ndarray,
+                        strip: SteadyStrip) -> np.ndarray:
+        """Velocity (nf, 3) [m/s] induced at the force points by the bound rings of
+        circulation ``gamma`` (nb,) and the steady ``strip`` (carrying the trailing-edge
+        rings' circulation)."""
+        w, _ = ring_velocities(lattice.geometry.force_points, *strip[:5], self.core, self.rc4)
+        v = gamma @ self._velocity_matrix(lattice) + gamma[strip.te] @ w.reshape(w.shape[0], -1)
+        return v.reshape(3, -1).T
 
     def _velocities(self, lattice: Lattice, verts: np.ndarray, lu_rot: np.ndarray):
         """(bvel, rot) for a lattice the cached LU serves (rotation ``lu_rot`` from its

@@ -39,6 +39,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit
 
+from gustenv.aero._fastpath import dist2
 from gustenv.aero._kernels import BLOCK, accumulate_segments
 from gustenv.aero.numerics import PRECISIONS
 
@@ -187,16 +188,6 @@ def _gather_lattice(ring_verts, gsrc, vi, gi, verts, gam):
         gam[k] = gsrc[gi[k]]
 
 
-@njit(inline="always", **_OPTS)
-def _dist2(verts, a, b):
-    """Squared distance [m²] between vertices a and b."""
-    d2 = 0.0
-    for c in range(3):
-        e = verts[c, b] - verts[c, a]
-        d2 += e * e
-    return d2
-
-
 @njit(**_OPTS)
 def _row_boxes(verts, off, rows, cols, row_off, lo, hi, ln):
     """Bounding box of every vertex row, and its longest edge to the next row (0 for the
@@ -215,7 +206,7 @@ def _row_boxes(verts, off, rows, cols, row_off, lo, hi, ln):
                     lo[q, c] = min(lo[q, c], x)
                     hi[q, c] = max(hi[q, c], x)
                 if r < rows[w]:
-                    ln[q] = max(ln[q], np.sqrt(_dist2(verts, v, v + st)))
+                    ln[q] = max(ln[q], np.sqrt(dist2(verts, v, v + st)))
 
 
 @njit(**_OPTS)
@@ -318,53 +309,51 @@ def _coarse_grid(w, m, rr, q0, off, cols, gamma, goff, tail, toff, verts, core2,
             gch[w, a] = 0.0
             if j < n:
                 gsp[w, a] = mean[q + 1, j + 1] - mean[q, j + 1]
-                l2 = _dist2(verts, v, v + 1)
+                l2 = dist2(verts, v, v + 1)
                 lsp[w, a] = core2 * l2
                 rsp[w, a] = rc4 * l2 * l2
             if q < m:
                 gch[w, a] = mean[q + 1, j] - mean[q + 1, j + 1]
-                l2 = _dist2(verts, v, off[w] + rr[q + 1] * st + j)
+                l2 = dist2(verts, v, off[w] + rr[q + 1] * st + j)
                 lch[w, a] = core2 * l2
                 rch[w, a] = rc4 * l2 * l2
 
 
 @njit(**_OPTS)
 def _block_order(targets, groups):
-    """Targets sorted by group label, then within a group along its longest extent (stable):
-    returns ``order`` and ``group_off``, the start of each group in it (and the end)."""
+    """Targets sorted by group label (small integers), then within a group along its longest
+    extent (stable): returns ``order`` and ``group_off``, the start of each label's targets
+    in it from the smallest label on (and the end)."""
     nt = targets.shape[0]
-    labels = np.unique(groups)
+    g0 = groups.min()
+    group_off = np.zeros(groups.max() - g0 + 2, dtype=np.int64)
+    for t in range(nt):
+        group_off[groups[t] - g0 + 1] += 1
+    for g in range(group_off.shape[0] - 1):
+        group_off[g + 1] += group_off[g]
+    sel = group_off[:-1].copy()
     order = np.empty(nt, dtype=np.int64)
-    group_off = np.empty(labels.shape[0] + 1, dtype=np.int64)
-    sel = np.empty(nt, dtype=np.int64)
+    for t in range(nt):                    # by label, in the order given
+        order[sel[groups[t] - g0]] = t
+        sel[groups[t] - g0] += 1
     key = np.empty(nt)
-    lo = np.empty(3)
-    hi = np.empty(3)
-    n0 = 0
-    for g in range(labels.shape[0]):
-        group_off[g] = n0
-        ns = 0
-        for t in range(nt):
-            if groups[t] == labels[g]:
-                sel[ns] = t
-                ns += 1
-        lo[:] = np.inf
-        hi[:] = -np.inf
-        for i in range(ns):
-            for c in range(3):
-                lo[c] = min(lo[c], targets[sel[i], c])
-                hi[c] = max(hi[c], targets[sel[i], c])
-        ax = 0
-        for c in range(1, 3):
-            if hi[c] - lo[c] > hi[ax] - lo[ax]:
-                ax = c
-        for i in range(ns):
-            key[i] = targets[sel[i], ax]
-        srt = np.argsort(key[:ns], kind="mergesort")
-        for i in range(ns):
-            order[n0 + i] = sel[srt[i]]
-        n0 += ns
-    group_off[labels.shape[0]] = n0
+    run = np.empty(nt, dtype=np.int64)
+    for g in range(group_off.shape[0] - 1):
+        a, b = group_off[g], group_off[g + 1]
+        ax, ext = 0, -1.0
+        for c in range(3):
+            lo, hi = np.inf, -np.inf
+            for i in range(a, b):
+                lo = min(lo, targets[order[i], c])
+                hi = max(hi, targets[order[i], c])
+            if hi - lo > ext:
+                ax, ext = c, hi - lo
+        for i in range(a, b):
+            key[i - a] = targets[order[i], ax]
+        srt = np.argsort(key[:b - a], kind="mergesort")
+        run[:b - a] = order[a:b]
+        for i in range(b - a):
+            order[a + i] = run[srt[i]]
     return order, group_off
 
 

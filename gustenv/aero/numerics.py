@@ -129,7 +129,8 @@ class RefinedSolve:
 @dataclass(frozen=True)
 class FarField:
     """Evaluation of the far wake (wake rows ≥ 1; with :class:`RefinedSolve` also the bound
-    rings' pass) by :func:`gustenv.aero.farfield.far_wake_velocity`.
+    rings' pass) by :func:`gustenv.aero.farfield.far_wake_velocity`; the first wake row is
+    evaluated exactly in the same ``precision`` (one compiled kernel per precision).
 
     Attributes
     ----------
@@ -220,9 +221,9 @@ class UVLMNumerics:
     def coupled(cls) -> "UVLMNumerics":
         """The coupled simulation's numerics. Refined bound solves (refined to 1e-3 of max |Γ|,
         FSI sub-iterations as increments within 2 mm of a rigid motion of the step's first
-        lattice, their velocity matrix kept within 50 mm), the far field in float32 with rows
-        merged at θ = 0.25, the far wake's velocity reused at targets that moved < 5 mm and
-        the first wake row's while none moved > 1 mm. On the flexible HALE in regular von
+        lattice, their velocity matrix kept within 50 mm), the far field and the first wake
+        row in float32 (far-field rows merged at θ = 0.25), the far wake's velocity reused
+        at targets that moved < 5 mm and the first wake row's while none moved > 1 mm. On the flexible HALE in regular von
         Kármán turbulence (``benchmarks/bench_uvlm_accuracy.py``) the root moments stay within
         0.06 N m of exact solves over 40 open-loop steps (ranges 288 / 113 N m) and 0.11 N m
         over 60 steps of random elevator and aileron commands, against 0.05 N m between exact

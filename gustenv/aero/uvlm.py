@@ -29,8 +29,7 @@ import numpy as np
 
 from gustenv.aero import _fastpath
 from gustenv.aero.background import Background, PointBlock
-from gustenv.aero.circulation import (BoundSystem, DirectBound, segment_gamma,
-                                      velocity_from_segments, wake_strip_segments)
+from gustenv.aero.circulation import BoundSystem, DirectBound, steady_strip
 from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_lattice, pack_near_row
 from gustenv.aero.forces import AeroResult, compute_loads
 from gustenv.aero.lattice import Lattice
@@ -238,7 +237,8 @@ class UVLM:
         vb = self._bg.get(step, targets, lambda idx: self._sample_targets(lattice, idx))
         v_far = self._far.get(step, targets, lambda idx: self._far_velocity_at(g, idx))
         v_near = self._near.get(step, targets, lambda idx: far_wake_velocity(
-            targets, g.target_surface, pack_near_row(self.wakes), core=self.core, rc=self.rc))
+            targets, g.target_surface, pack_near_row(self.wakes), core=self.core, rc=self.rc,
+            precision=self.numerics.far_field.precision))
         rhs = np.empty(nc)
         _fastpath.known_rhs(vb, v_far, v_near, g.colloc_vel, g.normals, rhs)
         gamma, v_bound = self._bound.solve(
@@ -251,23 +251,17 @@ class UVLM:
 
     def _solve_steady(self, lattice, t, strip):
         """Γ and the loads of ``lattice`` at time ``t`` with a steady wake ``strip``
-        ((te_lines, ends): one straight ring per trailing-edge panel, folded into the AIC);
-        nothing is cached."""
+        (:class:`~gustenv.aero.circulation.SteadyStrip`, folded into the AIC); nothing is
+        cached."""
         g = lattice.geometry
         nc = g.colloc.shape[0]
         vb = self.background.sample_stacked(g.targets, self._blocks(lattice), t)
         rhs = -np.einsum("ij,ij->i", vb[:nc] - g.colloc_vel, g.normals)
         gamma, _ = self.system.circulation(lattice, rhs, strip)
         self._check_gamma(lattice, gamma)
-        v_mid = vb[nc:] - g.force_vel
-        mids = g.force_points
-        velocity_from_segments(mids, g.seg_a, g.seg_b, segment_gamma(g.ring_p, g.ring_m, gamma),
-                               self.core, out=v_mid, rc=self.rc)
-        sa, sb, rp, rm = wake_strip_segments(lattice, *strip)
-        velocity_from_segments(mids, sa, sb, segment_gamma(rp, rm, gamma), self.core,
-                               out=v_mid, rc=self.rc)
         v_all = np.zeros((g.seg_a.shape[0], 3))
-        v_all[g.force_seg] = v_mid
+        v_all[g.force_seg] = (vb[nc:] - g.force_vel
+                              + self.system.steady_velocity(lattice, gamma, strip))
         return compute_loads(lattice, t, gamma, np.zeros_like(gamma), v_all, self.rho)
 
     def _bound_pass(self, lattice, gamma, targets, surf):
@@ -329,7 +323,7 @@ class UVLM:
         """
         lattice = self._check_lattice(lattice)
         te_lines, ends = self._strip(lattice, t, wake_length)
-        return self._solve_steady(lattice, t, (te_lines, ends))
+        return self._solve_steady(lattice, t, steady_strip(lattice, te_lines, ends))
 
     def _strip(self, lattice, t, wake_length):
         g = lattice.geometry
@@ -374,7 +368,7 @@ class UVLM:
             vrel = self._te_relative_velocity(lattice, t)
             te_lines = [R[-1] for R in g.rings]
             ends = [R[-1] + self.wake_rows * self.dt * v for R, v in zip(g.rings, vrel)]
-            res = self._solve_steady(lattice, t, (te_lines, ends))
+            res = self._solve_steady(lattice, t, steady_strip(lattice, te_lines, ends))
             for k, w in enumerate(self.wakes):
                 w.set_straight(te_lines[k], self.dt * vrel[k], self.wake_rows,
                                res.gamma[g.te_rings[k]])

@@ -1,12 +1,13 @@
 """The settings of a coupled simulation: one frozen, validated object.
 
-A :class:`~gustenv.sim.Simulation` keeps its settings as a :class:`SimulationConfig`; a
-re-trim restarts from ``dataclasses.replace(config, airspeed=...)``.
+A :class:`~gustenv.sim.Simulation` keeps its settings as a :class:`SimulationConfig`;
+:meth:`SimulationConfig.updated` is the one way keyword settings enter it (unknown names
+raise), and a re-trim restarts from ``config.updated(airspeed=...)``.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
@@ -34,7 +35,7 @@ def _finite(name, value, lo=None, hi=None, lo_open=False, unit=""):
 
 @dataclass(frozen=True)
 class SimulationConfig:
-    """Settings of :class:`~gustenv.sim.Simulation` (see its parameters for their meaning).
+    """Settings of :class:`~gustenv.sim.Simulation`: defaults, units and validation.
 
     Attributes
     ----------
@@ -43,25 +44,43 @@ class SimulationConfig:
     airspeed, rho, gravity : float
         Trim airspeed [m/s], air density [kg/m³], gravity [m/s²].
     position : (3,) tuple
-        Initial position of the reference point in G [m].
+        Initial position of the reference point in G [m] (paper: Y offsets, 10 m altitude).
     heading : float or None
-        Initial heading [rad] (None: into the mean wind at ``position``).
+        Initial heading [rad], counter-clockwise from +x_G; None: into the mean wind sampled
+        at ``position`` (π for a wind blowing along +x).
     wake_panels : int
-        Wake rows kept behind every surface (>= 1).
-    fsi_tol, relaxation, max_fsi, coupling, fsi_criterion : FSI iteration settings
+        Wake rows kept behind every surface (>= 1; SHARPy: 20).
+    fsi_tol : float
+        FSI tolerance (> 0; SHARPy: 1e-4), on the quantity ``fsi_criterion`` names.
+    relaxation : float
+        Under-relaxation of the first FSI iteration, in (0, 1].
+    max_fsi : int
+        FSI iterations per step before :class:`~gustenv.errors.ConvergenceError`.
     damping : float
-        Newmark numerical damping.
+        Newmark numerical damping (SHARPy: 0.005).
     rate_limits : bool
-        Limit control deflection rates to the actuator rates.
+        Limit control deflection rates to the aircraft's actuator rates.
+    coupling : {"iqn-ils", "aitken"}
+        FSI accelerator (:mod:`gustenv.sim.coupling`).
     clamped : bool
-        Wind-tunnel mode (reference node clamped at ``position``, ``heading``, ``pitch``).
+        Wind-tunnel mode: no trim; the reference node is clamped in a frame A fixed in G at
+        ``position``, ``heading`` and ``pitch``; the structure starts undeformed.
     pitch : float
-        Pitch of the clamped frame [rad].
+        Pitch of the clamped frame A [rad] (the wing's angle of attack).
     numerics : UVLMNumerics
-        Numerics of the UVLM solves.
+        Numerics of the UVLM solves (default :meth:`UVLMNumerics.coupled`;
+        :meth:`UVLMNumerics.exact` for exact solves).
     smooth_core : float
-        Smooth (Vatistas) vortex-core radius [m].
+        Smooth (Vatistas) vortex-core radius of the UVLM [m] (0: hard cut-off only).
+    fsi_criterion : {"state", "loads"}
+        ``"state"`` (SHARPy's): relative changes of the structural positions (about the
+        reference node) and velocities between FSI iterations, normalised by their
+        first-iteration norms; at least two iterations per step. ``"loads"``: relative change
+        (2-norm) of the nodal aerodynamic loads.
     beam_iterations : {"single", "converged"}
+        ``"single"``: one Newton correction of the open Newmark step per FSI iteration
+        (structure and coupling converge together); ``"converged"``: the beam step redone and
+        solved to its own Newton tolerance at every FSI iteration.
     """
 
     dt: float = 0.025
@@ -112,3 +131,12 @@ class SimulationConfig:
         if not isinstance(self.numerics, UVLMNumerics):
             raise ValueError(f"numerics must be a gustenv.aero.UVLMNumerics; got "
                              f"{self.numerics!r}")
+
+    def updated(self, **settings) -> "SimulationConfig":
+        """This config with ``settings`` replaced (validated again); an unknown name raises
+        ``TypeError`` naming the valid ones."""
+        names = [f.name for f in fields(self)]
+        unknown = sorted(set(settings) - set(names))
+        if unknown:
+            raise TypeError(f"unknown simulation setting(s) {unknown}; valid: {names}")
+        return replace(self, **settings) if settings else self

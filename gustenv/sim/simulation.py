@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
 
 import numpy as np
 
 from gustenv._threads import single_threaded_blas
-from gustenv.aero import UVLM, UVLMNumerics
+from gustenv.aero import UVLM
 from gustenv.errors import ConvergenceError
 from gustenv.sim.config import SimulationConfig
 from gustenv.sim.coupling import make_accelerator
@@ -71,94 +71,38 @@ class Simulation:
     wind : WindField, optional
         Ambient flow in G (default still air). The aircraft is trimmed in still air at
         ``airspeed`` and then flies relative to the local wind.
-    dt : float
-        Time step [s] (paper: 0.025).
-    airspeed, rho, gravity : float
-        Trim airspeed [m/s], air density [kg/m^3], gravity [m/s^2].
-    position : (x, y, z)
-        Initial position of the reference point in G [m] (paper: Y offsets, 10 m altitude).
-    heading : float, optional
-        Initial heading [rad], counter-clockwise from +x_G; default into the mean wind
-        sampled at ``position`` (pi for a wind blowing along +x).
-    wake_panels : int
-        Wake rows kept behind every surface (SHARPy: 20).
-    fsi_tol : float
-        FSI tolerance (SHARPy: 1e-4), applied to the quantity chosen by ``fsi_criterion``.
-    fsi_criterion : {"state", "loads"}
-        ``"state"`` (SHARPy's): relative changes of the structural positions (about the
-        reference node) and velocities between consecutive FSI iterations, normalised by their
-        first-iteration norms; at least two iterations per step. ``"loads"``: relative change
-        (2-norm) of the nodal aerodynamic loads, which can stop after one iteration.
-    relaxation : float
-        Under-relaxation of the first FSI iteration, in (0, 1].
-    coupling : {"iqn-ils", "aitken"}
-        FSI accelerator (:mod:`gustenv.sim.coupling`).
-    max_fsi : int
-        FSI iterations per step before :class:`~gustenv.errors.ConvergenceError`.
-    damping : float
-        Newmark numerical damping (SHARPy: 0.005).
-    rate_limits : bool
-        Limit control deflection rates to the aircraft's actuator rates.
+    dt : float, optional
+        Time step [s]; shorthand for the ``dt`` setting.
+    config : SimulationConfig, optional
+        The settings (default ``SimulationConfig()``): time step, trim airspeed, FSI scheme,
+        UVLM numerics, ... with their units and ranges (:class:`~gustenv.sim.SimulationConfig`).
     trim_result : TrimResult, optional
         Reuse a trim (it must be of the same model, airspeed, rho and gravity).
-    clamped : bool
-        Wind-tunnel mode: no trim; the reference node is clamped in a frame A fixed in G at
-        ``position``, ``heading`` and ``pitch`` [rad] (e.g. the Patil wing flutter case); the
-        structure starts undeformed and the flow is ``wind``.
-    pitch : float
-        Pitch of the fixed frame A in clamped mode [rad] (the wing's angle of attack).
-    beam_iterations : {"single", "converged"}
-        Structural work per FSI iteration. ``"single"`` (default): one Newton correction of
-        the open Newmark step (:meth:`~gustenv.structure.NewmarkIntegrator.iterate`, factorised
-        tangent reused across iterations and steps), so structure and coupling converge
-        together. ``"converged"``: the beam step is redone from the step's start and solved
-        to its own Newton tolerance at every FSI iteration (the classic partitioned scheme).
-    numerics : UVLMNumerics
-        Numerics of the UVLM solves (default
-        :meth:`~gustenv.aero.numerics.UVLMNumerics.coupled`: refined bound solves, far wake and
-        first wake row reused within a step, distant wake rows merged, float32 far field;
-        :meth:`~gustenv.aero.numerics.UVLMNumerics.exact` for exact solves).
-    smooth_core : float
-        Smooth (Vatistas) vortex-core radius of the UVLM [m] (0: hard cut-off only).
+    **settings
+        Fields of :class:`~gustenv.sim.SimulationConfig` replacing those of ``config``
+        (``Simulation(model, wind, airspeed=12.0, fsi_tol=2e-4)``); an unknown name raises
+        ``TypeError``.
 
-    The settings are kept, validated, as ``config``
-    (:class:`~gustenv.sim.config.SimulationConfig`); :meth:`from_config` builds a simulation
-    from one.
+    The settings in force are ``config`` (frozen and validated).
     """
 
     def __init__(self, model: CoupledModel | str = "flexible", wind: WindField | None = None,
-                 dt: float = 0.025, *, airspeed: float = 10.0, rho: float = 1.225,
-                 gravity: float = 9.81, position=(0.0, 0.0, 10.0), heading: float | None = None,
-                 wake_panels: int = 20, fsi_tol: float = 1e-4, relaxation: float = 0.5,
-                 max_fsi: int = 40, damping: float = 0.005, rate_limits: bool = True,
-                 coupling: str = "iqn-ils", trim_result: TrimResult | None = None,
-                 clamped: bool = False, pitch: float = 0.0,
-                 numerics: UVLMNumerics = UVLMNumerics.coupled(), smooth_core: float = 0.0,
-                 fsi_criterion: str = "state", beam_iterations: str = "single"):
+                 dt: float | None = None, *, config: SimulationConfig | None = None,
+                 trim_result: TrimResult | None = None, **settings):
         if isinstance(model, str):
             model = build_model(model)
         if not isinstance(model, CoupledModel):
             raise ValueError(f"model must be a CoupledModel or a preset name; got {model!r}")
+        if config is None:
+            config = SimulationConfig()
+        elif not isinstance(config, SimulationConfig):
+            raise ValueError(f"config must be a SimulationConfig; got {config!r}")
+        if dt is not None:
+            settings["dt"] = dt
         self.model = model
         self.wind = wind if wind is not None else UniformWind()
-        self.config = SimulationConfig(
-            dt=dt, airspeed=airspeed, rho=rho, gravity=gravity, position=tuple(position),
-            heading=heading, wake_panels=wake_panels, fsi_tol=fsi_tol, relaxation=relaxation,
-            max_fsi=max_fsi, damping=damping, rate_limits=rate_limits, coupling=coupling,
-            clamped=clamped, pitch=pitch, numerics=numerics, smooth_core=smooth_core,
-            fsi_criterion=fsi_criterion, beam_iterations=beam_iterations)
+        self.config = config.updated(**settings)
         self._start(trim_result)
-
-    @classmethod
-    def from_config(cls, model: CoupledModel | str, config: SimulationConfig,
-                    wind: WindField | None = None,
-                    trim_result: TrimResult | None = None) -> "Simulation":
-        """A simulation of ``model`` in ``wind`` with the settings ``config``."""
-        if not isinstance(config, SimulationConfig):
-            raise ValueError(f"config must be a SimulationConfig; got {config!r}")
-        c = config
-        return cls(model, wind, c.dt, trim_result=trim_result,
-                   **{f.name: getattr(c, f.name) for f in fields(c) if f.name != "dt"})
 
     def _start(self, trim_result: TrimResult | None) -> None:
         """Trim (unless given or clamped) and place the aircraft at t = 0 as ``self.config``
@@ -232,7 +176,7 @@ class Simulation:
             result = self.trim_result
         else:
             if airspeed is not None:
-                self.config = replace(self.config, airspeed=float(airspeed))
+                self.config = self.config.updated(airspeed=float(airspeed))
             c = self.config
             result = trim(self.model, airspeed=c.airspeed, rho=c.rho, gravity=c.gravity,
                           dt=c.dt, wake_panels=c.wake_panels)

@@ -1,4 +1,5 @@
-"""The far-wake evaluator (:mod:`gustenv.aero.farfield`) against the segment kernel:
+"""The far-wake evaluator (:mod:`gustenv.aero.farfield`) against the segment-by-segment
+NumPy reference:
 exact rows in double precision to round-off, float32 to single-precision round-off, merged
 rows exact for a steady (straight, row-invariant) wake and second order in the opening θ
 otherwise, and the UVLM option on a wing-and-tail flight against the exact solve."""
@@ -7,8 +8,8 @@ import numpy as np
 import pytest
 
 from gustenv.aero import UVLM, Lattice
-from gustenv.aero._reference import far_wake_segments, wake_segments
-from gustenv.aero.circulation import velocity_from_segments
+from gustenv.aero._reference import (far_wake_segments, segment_gamma,
+                                     segments_velocity_reference, wake_segments)
 from gustenv.aero.farfield import far_wake_velocity, pack_far_wake, pack_near_row
 from gustenv.aero.wake import Wake
 
@@ -37,12 +38,12 @@ def _targets(rng, nt, span=8.0):
 
 
 def _exact(targets, wakes, core=1e-6, rc=0.0):
-    return velocity_from_segments(targets, *far_wake_segments(wakes), core, rc=rc)
+    return segments_velocity_reference(targets, *far_wake_segments(wakes), core, rc=rc)
 
 
 @pytest.mark.parametrize("rc", [0.0, 0.3])
 def test_exact_rows_in_double_equal_the_segment_kernel(rc):
-    """θ = 0, double precision: the same sum of Biot–Savart segments as the segment kernel on
+    """θ = 0, double precision: the same sum of Biot–Savart segments as the NumPy reference on
     the far part of the wakes (rows >= 1), so equal to round-off
     (1e-12 relative), with the hard core and with a 0.3 m Vatistas core; wakes of
     different sizes and one of a single row (its far part is the closing segment alone),
@@ -152,11 +153,10 @@ def test_uvlm_far_wake_options_against_the_exact_solve():
 def test_lattice_packing_with_the_wake_equals_the_grid_kernels():
     """:func:`pack_lattice` (the bound rings, closed on the trailing-edge ring line) plus the
     first wake row and :func:`pack_far_wake`, at θ = 0 in double precision, equal the bound
-    segments plus the whole wake's segments summed one by one (the segment kernel) to
+    segments plus the whole wake's segments summed one by one (the NumPy reference) to
     round-off at the collocation and force points of a wing and tail after 6 steps (a wake
     with a shed history), and with no wake rows yet (an impulsive start: the bound rings
     alone)."""
-    from gustenv.aero.circulation import segment_gamma, velocity_from_segments
     from gustenv.aero.farfield import pack_lattice
     lat = Lattice([rectangular_wing(8.0, 1.0, 4, 8),
                    rectangular_wing(3.0, 0.5, 2, 4, name="tail", x0=4.0, z0=0.5)])
@@ -168,9 +168,9 @@ def test_lattice_packing_with_the_wake_equals_the_grid_kernels():
         if step:
             res = s.step()
         gam = res.gamma
-        ref = velocity_from_segments(targets, g.seg_a, g.seg_b,
-                                     segment_gamma(g.ring_p, g.ring_m, gam), 1e-6)
-        ref = velocity_from_segments(targets, *wake_segments(s.wakes), 1e-6, out=ref)
+        ref = segments_velocity_reference(targets, g.seg_a, g.seg_b,
+                                          segment_gamma(g.ring_p, g.ring_m, gam), 1e-6)
+        ref = segments_velocity_reference(targets, *wake_segments(s.wakes), 1e-6, out=ref)
         v = far_wake_velocity(targets, g.target_surface, pack_near_row(s.wakes), core=1e-6)
         v = far_wake_velocity(targets, g.target_surface, pack_far_wake(s.wakes), core=1e-6,
                               out=v)

@@ -10,8 +10,9 @@ import pytest
 from gustenv.aero import UVLM, FlapStrip, Lattice, SurfaceGrid, _geometry, _kernels
 from gustenv.aero.numerics import DirectSolve, StepReuse, UVLMNumerics
 from gustenv.aero._reference import (compute_loads_reference, ring_aic_reference,
-                                     ring_velocity_reference, station_loads_reference)
-from gustenv.aero.circulation import segment_gamma, velocity_from_segments
+                                     ring_velocity_reference, segment_gamma,
+                                     segments_velocity_reference, station_loads_reference)
+from gustenv.aero.circulation import normalwash
 from gustenv.aero.control import deflect_reference
 from gustenv.aero.forces import compute_loads
 from gustenv.aero.lattice import _ring_grid, cross, grid_segments
@@ -40,7 +41,7 @@ def _packed(grids):
 
 
 def test_grid_kernels_match_reference():
-    """The blocked grid kernels equal the ring-by-ring NumPy reference on two packed random
+    """The blocked grid kernel equals the ring-by-ring NumPy reference on two packed random
     warped grids (Katz & Plotkin 2001, eq. 10.115, in ``_reference``): the AIC (1e-11), the
     velocity matrix per unit ring circulation (15 targets: one padded block; 40: two full
     blocks and a partial one; hard and 0.05 m smooth core, 1e-11); a target on a bound
@@ -53,9 +54,8 @@ def test_grid_kernels_match_reference():
     t = rng.uniform(-1, 4, (15, 3))
     nrm = rng.standard_normal((15, 3))
     nrm /= np.linalg.norm(nrm, axis=1)[:, None]
-    aic = np.empty((15, 12))
-    assert _kernels.grid_normalwash_blocked(t, nrm, verts, off, rows, cols, ring_off, 1e-6,
-                                            0.0, aic) == -1
+    aic, hit = normalwash(t, nrm, verts, off, rows, cols, ring_off, 1e-6, 0.0)
+    assert hit == -1
     np.testing.assert_allclose(aic, ring_aic_reference(t, nrm, rings, 1e-6), rtol=1e-11,
                                atol=1e-12)
     for nt, rc in ((15, 0.0), (40, 0.0), (40, 0.05)):
@@ -71,9 +71,8 @@ def test_grid_kernels_match_reference():
                                        rtol=1e-11, atol=1e-12)
     on = 0.5 * (grids[1][1, 0] + grids[1][1, 1])[None]
     two = np.concatenate([t[:3], on])                       # the crossing is target 3
-    assert _kernels.grid_normalwash_blocked(two, np.concatenate([nrm[:3], nrm[:1]]), verts,
-                                            off, rows, cols, ring_off, 1e-6, 0.0,
-                                            np.empty((4, 12))) == 3
+    assert normalwash(two, np.concatenate([nrm[:3], nrm[:1]]), verts, off, rows, cols,
+                      ring_off, 1e-6, 0.0)[1] == 3
 
 
 def _geometry_reference(lat):
@@ -192,8 +191,8 @@ def test_force_point_velocity_bound_pass_equals_segment_sum():
     mids = 0.5 * (g.seg_a[f] + g.seg_b[f])
     near = pack_near_row(s.wakes)
     ref = far_wake_velocity(mids, g.seg_surface[f], near, core=1e-6)
-    velocity_from_segments(mids, g.seg_a, g.seg_b, segment_gamma(g.ring_p, g.ring_m, gam),
-                           1e-6, out=ref)
+    segments_velocity_reference(mids, g.seg_a, g.seg_b,
+                                segment_gamma(g.ring_p, g.ring_m, gam), 1e-6, out=ref)
     got = far_wake_velocity(mids, g.seg_surface[f], near, core=1e-6)
     far_wake_velocity(mids, g.seg_surface[f], pack_lattice(g, gam), core=1e-6, out=got)
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-11 * np.abs(ref).max())

@@ -114,8 +114,9 @@ def test_trim_method_restarts_from_the_trimmed_state(sharpy_trim):
 
 def test_config_is_validated_and_rebuilds_the_simulation(sharpy_trim):
     """The settings are one frozen SimulationConfig: bad values raise naming the field and
-    its range, and ``Simulation.from_config`` with the config of a simulation starts the same
-    flight (equal root loads after a step, to round-off)."""
+    its range, an unknown keyword raises naming the valid ones, and ``Simulation(model,
+    config=sim.config)`` starts the same flight as the keyword form (equal root loads after
+    a step, to round-off)."""
     import dataclasses
 
     from gustenv.sim import SimulationConfig
@@ -127,10 +128,14 @@ def test_config_is_validated_and_rebuilds_the_simulation(sharpy_trim):
                        ({"numerics": {"bound": "direct"}}, "numerics must be")):
         with pytest.raises(ValueError, match=match):
             SimulationConfig(**bad)
+    with pytest.raises(TypeError, match=r"unknown simulation setting\(s\) \['fsi_tolerance'\]"
+                                        r".*valid: \[.*'fsi_tol'"):
+        Simulation(sharpy_trim.model, trim_result=sharpy_trim, fsi_tolerance=2e-4)
     sim = Simulation(sharpy_trim.model, trim_result=sharpy_trim, fsi_tol=2e-4)
     with pytest.raises(dataclasses.FrozenInstanceError):
         sim.config.dt = 0.01
-    again = Simulation.from_config(sharpy_trim.model, sim.config, trim_result=sharpy_trim)
+    again = Simulation(sharpy_trim.model, config=SimulationConfig(fsi_tol=2e-4),
+                       trim_result=sharpy_trim)
     assert again.config == sim.config and again.fsi_tol == 2e-4
     np.testing.assert_allclose(again.step().root_loads, sim.step().root_loads, rtol=0,
                                atol=1e-12 * abs(sharpy_trim.root_loads()).max())
