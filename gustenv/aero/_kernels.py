@@ -223,7 +223,8 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
         nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
         zero[:] = 0.0
         if nv > 1:
-            _block_segment_velocity(R, 0, nv - 1, 1, cs, ss, core, S, zero)
+            # int64 (not literal) constants: one specialisation for both calls
+            _block_segment_velocity(R, np.int64(0), nv - 1, np.int64(1), cs, ss, core, S, zero)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
             _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, cc, sc,

@@ -1,10 +1,11 @@
 """The coupled aeroelastic flight simulation: model building, trim, stepping, outputs.
 
->>> from gustenv.sim import Simulation
+>>> from gustenv.sim import Simulation, SimulationConfig
 >>> sim = Simulation("flexible")          # trims at 10 m/s, flies into the wind at 10 m
 >>> for _ in range(40):
 ...     sim.step()                        # 1 s of flight
 >>> sim.root_loads()                      # (torsion, OOP, IP) of (right, left) wing [N m]
+>>> sim = Simulation("flexible", config=SimulationConfig(dt=0.02, fsi_tol=2e-4))
 """
 
 from gustenv.sim.flight import air_data, attitude, frame_quaternion
