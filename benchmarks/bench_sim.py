@@ -3,9 +3,9 @@
 Run: ``python benchmarks/bench_sim.py [--steps 40] [--aircraft flexible]`` (a few minutes).
 Flies the trimmed aircraft through a regular-case von Kármán field at the default
 discretisation (32 elements, 224 bound + 1120 wake panels, dt = 0.025 s, FSI tolerance 1e-4)
-and prints a markdown table: median wall time per step, FSI iterations per step, the split
-between structure, aerodynamics and wind sampling, trim time, numba compile time, and the
-projected cost of the paper's 120 s flight. Anchor: SHARPy takes 0.5-0.8 CPU-s per step here.
+and prints a markdown table: median wall and CPU time per step, FSI iterations per step, the
+split between structure, aerodynamics and wind sampling, trim time, numba compile time, and
+the projected cost of the paper's 120 s flight. Anchor: SHARPy takes 0.5-0.8 CPU-s per step here.
 """
 
 from __future__ import annotations
@@ -86,16 +86,19 @@ def main():
     sim._lattice = timer.wrap("lattice placement + controls", sim._lattice)
     sim._nodal_loads = timer.wrap("aero loads -> beam nodes", sim._nodal_loads)
     sim.wind.velocity = timer.wrap("wind sampling (all calls)", sim.wind.velocity)
-    walls = []
+    walls, cpus = [], []
     for _ in range(args.steps):
-        w0 = time.perf_counter()
+        w0, c0 = time.perf_counter(), time.process_time()
         sim.step()
         walls.append(time.perf_counter() - w0)
+        cpus.append(time.process_time() - c0)
     total = sum(walls)
     med = statistics.median(walls)
     fsi = np.array(sim.fsi_history[1:])
     rows = [
         ["median wall time per coupled step", f"{med * 1e3:.1f} ms", "target <= 20 ms; SHARPy 500-800 ms"],
+        ["median CPU time per coupled step", f"{statistics.median(cpus) * 1e3:.1f} ms",
+         "the figure to compare on a shared machine"],
         ["FSI iterations per step (mean / max)", f"{fsi.mean():.2f} / {fsi.max()}", "tolerance 1e-4"],
         ["simulated seconds per wall second", f"{sim.dt / med:.3f}", "real time = 1"],
         ["projected 120 s flight (4,800 steps)", f"{4800 * med / 60:.1f} min", "SHARPy ~1 h"],

@@ -12,8 +12,8 @@ run [N m] against their range, the wall time per step (median) and per UVLM solv
 FSI iterations and AIC factorisations. The scale of "small" is the FSI tolerance's own
 effect: the exact run at the default tolerance 1e-4 against one converged to 1e-6
 (``tolerance effect`` rows). ``--seeds N`` repeats the random-command condition for N
-command sequences (seeds 3, 4, ...) and ends with the median and range over them. Timing is secondary here (one run, no repeats); the
-speed figures come from ``bench_sim.py``.
+command sequences (seeds 3, 4, ...) and ends with the median and range over them. Timing is
+secondary here (one run, no repeats); the speed figures come from ``bench_sim.py``.
 """
 
 from __future__ import annotations

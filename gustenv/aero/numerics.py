@@ -223,11 +223,12 @@ class UVLMNumerics:
         FSI sub-iterations as increments within 2 mm of a rigid motion of the step's first
         lattice, their velocity matrix kept within 50 mm), the far field and the first wake
         row in float32 (far-field rows merged at θ = 0.25), the far wake's velocity reused
-        at targets that moved < 5 mm and the first wake row's while none moved > 1 mm. On the flexible HALE in regular von
-        Kármán turbulence (``benchmarks/bench_uvlm_accuracy.py``) the root moments stay within
-        0.06 N m of exact solves over 40 open-loop steps (ranges 288 / 113 N m) and 0.11 N m
-        over 60 steps of random elevator and aileron commands, against 0.05 N m between exact
-        solves at FSI tolerance 1e-4 and 1e-6."""
+        at targets that moved < 5 mm and the first wake row's while none moved > 1 mm. On
+        the flexible HALE in regular von Kármán turbulence (``bench_uvlm_accuracy.py``) the
+        root moments stay within 0.06 N m of exact solves over 40 open-loop steps (ranges
+        288 / 113 N m) and 0.05–0.13 N m (median 0.09) over 60 steps of random elevator and
+        aileron commands (5 sequences), against 0.03–0.07 N m between exact solves at FSI
+        tolerance 1e-4 and 1e-6."""
         return cls(bound=RefinedSolve(refine_tol=1e-3, anchor_tol=2e-3, increment_tol=5e-2),
                    far_field=FarField(opening=0.25, precision="single"),
                    reuse=StepReuse(far_wake_tol=5e-3, near_wake_tol=1e-3))
