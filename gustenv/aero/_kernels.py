@@ -67,7 +67,7 @@ def segment_law(r1x, r1y, r1z, n1, r2x, r2y, r2z, n2, g, cut, smooth, core, zero
     return k, cx, cy, cz
 
 
-@njit(**_OPTS)
+@njit(inline="always", **_OPTS)
 def block_segment(R, a, b, j, g, cut, smooth, core, zero):
     """:func:`segment_law` of the segment a → b at target j of a block, whose relative
     vectors (x, y, z, |r|) from every vertex are ``R`` (nv, 4, BLOCK) in the evaluation
@@ -76,7 +76,7 @@ def block_segment(R, a, b, j, g, cut, smooth, core, zero):
                        R[b, 1, j], R[b, 2, j], R[b, 3, j], g, cut, smooth, core, zero)
 
 
-@njit(**_OPTS)
+@njit(inline="always", **_OPTS)
 def accumulate_segments(R, a0, a1, step, ga, la, lr, rc4, zero, i4p, core, ux, uy, uz):
     """Add the velocity of the segments a → a + step, a in [a0, a1) (circulation ga[a],
     cut-off la[a] = core² l², smooth core lr[a] = rc⁴ l⁴), at one block of targets to
@@ -179,7 +179,7 @@ def _block_vectors(targets, t0, vx, vy, vz, R, tp):
     return nb
 
 
-@njit(**_OPTS)
+@njit(inline="always", **_OPTS)     # LLVM leaves this loop as a call: 1.9x slower
 def _block_segment_velocity(R, a0, a1, step, cut, smooth, core, w, zero):
     """Velocity per unit circulation of the segments a -> a + step, a in [a0, a1), at one
     block of targets, into w (nv, 3, BLOCK); counts cut-off pairs per target in ``zero``."""
@@ -223,8 +223,7 @@ def grid_ring_velocity_blocked(targets, verts, vert_off, rows, cols, ring_off, c
         nb = _block_vectors(targets, t0, verts[0], verts[1], verts[2], R, tp)
         zero[:] = 0.0
         if nv > 1:
-            # int64 (not literal) constants: one specialisation for both calls
-            _block_segment_velocity(R, np.int64(0), nv - 1, np.int64(1), cs, ss, core, S, zero)
+            _block_segment_velocity(R, 0, nv - 1, 1, cs, ss, core, S, zero)
         for g in range(rows.shape[0]):
             st = cols[g] + 1
             _block_segment_velocity(R, vert_off[g], vert_off[g] + rows[g] * st, st, cc, sc,
