@@ -318,6 +318,48 @@ def element(xs, qs, acs, ws, als, sp, wd, ad, q0e, jk, eps0, cmat, jm, msec_m, m
 
 
 @njit(cache=True)
+def gauss_strains(xs, qs, q0e, jk):
+    """Raw strain measures ``[Lambda^T x', T(phi) phi']`` (B, before ``eps0`` is removed) at
+    the 2 stiffness Gauss points of n elements, real arithmetic: the strains of
+    :func:`element` (the complex counterpart is :func:`gustenv.structure._kernels.raw_strains`).
+
+    xs (n, 3, 3) node positions [m], qs (n, 3, 4) nodal rotations, q0e (n, 3, 4) reference
+    triads, jk (n, 2) ds/dxi at the Gauss points. Returns (n, 2, 6) [-, 1/m].
+    """
+    out = np.empty((xs.shape[0], 2, 6))
+    for e in range(xs.shape[0]):
+        qm0 = fm.qmul((qs[e, 0, 0], qs[e, 0, 1], qs[e, 0, 2], qs[e, 0, 3]),
+                      (q0e[e, 0, 0], q0e[e, 0, 1], q0e[e, 0, 2], q0e[e, 0, 3]))
+        qm1 = fm.qmul((qs[e, 1, 0], qs[e, 1, 1], qs[e, 1, 2], qs[e, 1, 3]),
+                      (q0e[e, 1, 0], q0e[e, 1, 1], q0e[e, 1, 2], q0e[e, 1, 3]))
+        qm2 = fm.qmul((qs[e, 2, 0], qs[e, 2, 1], qs[e, 2, 2], qs[e, 2, 3]),
+                      (q0e[e, 2, 0], q0e[e, 2, 1], q0e[e, 2, 2], q0e[e, 2, 3]))
+        qrc = fm.qconj(qm1)
+        p0 = qlog(fm.qmul(qrc, qm0))
+        p2 = qlog(fm.qmul(qrc, qm2))
+        for g in range(2):
+            xi = GK[g]
+            n0, n2 = 0.5 * xi * (xi - 1.0), 0.5 * xi * (xi + 1.0)
+            d0, d1, d2 = xi - 0.5, -2.0 * xi, xi + 0.5
+            ph = fm.vadd(fm.vscale(n0, p0), fm.vscale(n2, p2))
+            dph = fm.vadd(fm.vscale(d0, p0), fm.vscale(d2, p2))
+            lam = fm.qmat(fm.qmul(qm1, qexp(ph)))
+            x0 = (xs[e, 0, 0], xs[e, 0, 1], xs[e, 0, 2])
+            x1 = (xs[e, 1, 0], xs[e, 1, 1], xs[e, 1, 2])
+            x2 = (xs[e, 2, 0], xs[e, 2, 1], xs[e, 2, 2])
+            gam = fm.mtv(lam, fm.vadd(fm.vadd(fm.vscale(d0, x0), fm.vscale(d1, x1)),
+                                      fm.vscale(d2, x2)))
+            ij = 1.0 / jk[e, g]
+            for k in range(3):
+                out[e, g, k] = gam[k] * ij
+            tal, tbe = tcoef(ph)
+            kap = tapply(ph, dph, tal, tbe)
+            for k in range(3):
+                out[e, g, 3 + k] = kap[k] * ij
+    return out
+
+
+@njit(cache=True)
 def node_states(xb, qb, vb, ab, omb, alb, inc, presc, px, pq, pa, pw, pal, mode, dt, beta,
                 gamma, want_jac):
     """Trial nodal states and their rotation sensitivities (real).

@@ -29,6 +29,7 @@ from typing import Sequence
 import numpy as np
 
 from gustenv.structure import _kernels as K
+from gustenv.structure._tangent import gauss_strains
 from gustenv.structure.rotations import quat_from_rotmat
 
 __all__ = ["Beam", "LumpedMass", "section_stiffness", "section_mass", "straight_beam"]
@@ -249,12 +250,8 @@ class Beam:
                                      f"parallel to the element axis; it must not be")
                 y /= np.linalg.norm(y)
                 q0[e, j] = quat_from_rotmat(np.column_stack([t, y, np.cross(t, y)]))
-        ident = np.tile(np.array([1.0, 0, 0, 0]), (3, 1)).astype(complex)
-        # read-only, as the frozen arrays of every later call: one numba specialisation
-        q0, jk = _freeze(q0), _freeze(jk)
-        eps0 = np.zeros((ne, 2, 6))
-        for e in range(ne):
-            eps0[e] = K.raw_strains(nodes[el[e]].astype(complex), ident, q0[e], jk[e]).real
+        ident = np.tile(np.array([1.0, 0, 0, 0]), (ne, 3, 1))
+        eps0 = gauss_strains(nodes[el], ident, q0, jk)
 
         lm = np.zeros(nn)
         lc = np.zeros((nn, 3))

@@ -13,6 +13,7 @@ import numpy as np
 from gustenv.structure import _kernels as K
 from gustenv.structure.assembly import BeamState
 from gustenv.structure.beam import Beam
+from gustenv.structure.loads import raw_strains
 
 __all__ = ["kinetic_energy", "strain_energy", "linear_momentum", "angular_momentum"]
 
@@ -50,14 +51,9 @@ def kinetic_energy(beam: Beam, state: BeamState) -> float:
 
 def strain_energy(beam: Beam, state: BeamState) -> float:
     """Elastic strain energy [J] (2-point Gauss integration)."""
-    u = 0.0
-    for e in range(beam.n_elements):
-        nodes = beam.elements[e]
-        eps = K.raw_strains(state.pos[nodes].astype(complex), state.quat[nodes].astype(complex),
-                            beam._q0[e], beam._jk[e]).real - beam._eps0[e]
-        u += 0.5 * float(np.einsum("gi,ij,gj,g->", eps, beam.stiffness[e], eps,
-                                   K.WK * beam._jk[e]))
-    return u
+    eps = raw_strains(beam, state, np.arange(beam.n_elements)) - beam._eps0
+    return 0.5 * float(np.einsum("egi,eij,egj,g,eg->", eps, beam.stiffness, eps, K.WK,
+                                 beam._jk))
 
 
 def linear_momentum(beam: Beam, state: BeamState) -> np.ndarray:

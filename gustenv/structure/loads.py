@@ -21,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from gustenv.structure import _kernels as K
+from gustenv.structure._tangent import gauss_strains
 from gustenv.structure.assembly import BeamState, Loads
 from gustenv.structure.beam import Beam
 from gustenv.structure.rotations import quat_mul, rotmat
@@ -49,15 +50,20 @@ def gauss_section_loads(beam: Beam, state: BeamState, elements=None) -> np.ndarr
     -------
     (n_elem, 2, 6) array [N, N m] (n_elem = len(elements) if given).
     """
-    idx = range(beam.n_elements) if elements is None else [int(e) for e in elements]
-    out = np.zeros((len(idx), 2, 6))
-    for k, e in enumerate(idx):
-        nodes = beam.elements[e]
-        raw = K.raw_strains(state.pos[nodes].astype(complex), state.quat[nodes].astype(complex),
-                            beam._q0[e], beam._jk[e]).real
-        eps = raw - beam._eps0[e]
-        out[k] = eps @ beam.stiffness[e].T
-    return out
+    idx = np.arange(beam.n_elements) if elements is None else \
+        np.array([int(e) for e in elements], dtype=np.int64)
+    eps = raw_strains(beam, state, idx) - beam._eps0[idx]
+    return np.einsum("egj,eij->egi", eps, beam.stiffness[idx])
+
+
+def raw_strains(beam: Beam, state: BeamState, elements: np.ndarray) -> np.ndarray:
+    """Raw strain measures ``[Lambda^T x', T(phi) phi']`` in B at the 2 stiffness Gauss points
+    of ``elements`` (int array), (n, 2, 6) [-, 1/m] (``beam._eps0`` not removed)."""
+    el = beam.elements[elements]
+    # fresh C-contiguous float64 arrays: one numba specialisation for every caller
+    return gauss_strains(np.asarray(state.pos, dtype=float)[el],
+                         np.asarray(state.quat, dtype=float)[el], beam._q0[elements],
+                         beam._jk[elements])
 
 
 def element_end_loads(beam: Beam, state: BeamState, loads: Loads | None = None,

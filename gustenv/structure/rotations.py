@@ -20,6 +20,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from gustenv.structure._fastmath import qmat
+
 __all__ = [
     "skew", "cross", "matvec", "matTvec", "matmul", "quat_mul", "quat_conj", "quat_from_crv",
     "crv_from_quat", "rotmat", "rotmat_rows", "spatial_rows",
@@ -164,11 +166,14 @@ def rotmat(q):
 @njit(cache=True)
 def rotmat_rows(quats):
     """Rotation matrices (n, 3, 3) of unit quaternions (n, 4), one call for all (float64;
-    the same arithmetic as :func:`rotmat`)."""
+    the arithmetic of :func:`rotmat`, on the stack)."""
     n = quats.shape[0]
     out = np.empty((n, 3, 3))
     for i in range(n):
-        out[i] = rotmat(quats[i])
+        r = qmat((quats[i, 0], quats[i, 1], quats[i, 2], quats[i, 3]))
+        for a in range(3):
+            for b in range(3):
+                out[i, a, b] = r[3 * a + b]
     return out
 
 
@@ -178,9 +183,9 @@ def spatial_rows(quats, v):
     n = quats.shape[0]
     out = np.empty((n, 3))
     for i in range(n):
-        r = rotmat(quats[i])
+        r = qmat((quats[i, 0], quats[i, 1], quats[i, 2], quats[i, 3]))
         for a in range(3):
-            out[i, a] = r[a, 0] * v[i, 0] + r[a, 1] * v[i, 1] + r[a, 2] * v[i, 2]
+            out[i, a] = r[3 * a] * v[i, 0] + r[3 * a + 1] * v[i, 1] + r[3 * a + 2] * v[i, 2]
     return out
 
 

@@ -254,3 +254,23 @@ def test_row_rotations_match_rotmat():
     for got, v in ((st.omega_spatial(), st.omega), (st.alpha_spatial(), st.alpha)):
         ref = np.einsum("nij,nj->ni", R, v)
         np.testing.assert_allclose(got, ref, rtol=1e-15, atol=1e-15 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("amp", [0.003, 1.0])
+def test_real_strains_match_complex_reference(amp):
+    """The real-arithmetic Gauss-point strains (``_tangent.gauss_strains``, used for the
+    reference strains and the section loads) equal the complex-arithmetic reference kernel
+    ``_kernels.raw_strains`` to round-off (1e-13 of the largest strain) at a strongly deformed
+    state (``amp = 1``) and a nearly straight one (``amp = 0.003``: the small-angle series
+    branches)."""
+    from gustenv.structure._tangent import gauss_strains
+
+    beam = _curved_beam((), curved=amp > 0.01)
+    st = _random_state(beam, np.random.default_rng(13), amp=amp)
+    el = beam.elements
+    got = gauss_strains(st.pos[el], st.quat[el], np.array(beam._q0), np.array(beam._jk))
+    ref = np.array([K.raw_strains(st.pos[el[e]].astype(complex),
+                                  st.quat[el[e]].astype(complex), beam._q0[e],
+                                  beam._jk[e]).real for e in range(beam.n_elements)])
+    assert np.abs(ref).max() > 1e-3
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
