@@ -324,9 +324,10 @@ README_COMMAND_1 = ["fly", "--aircraft", "flexible", "--wind", "vonkarman", "--c
                     "regular", "--seed", "1", "--duration", "5"]
 
 
-def _record(out: Path) -> None:
+def _record(out: Path, timings: Path | None = None) -> None:
     """Run README command 1 in this process on whatever caches are set and write the kernels
-    it calls from Python to ``out``."""
+    it calls from Python to ``out`` (and every dispatcher's :class:`KernelTimer` record to
+    ``timings``, if given)."""
     import tempfile
 
     from gustenv.cli import main
@@ -336,6 +337,8 @@ def _record(out: Path) -> None:
             raise RuntimeError("README command 1 failed")
     entries = timer.first_run_kernels()
     out.write_text(json.dumps(entries, indent=1) + "\n")
+    if timings is not None:
+        timings.write_text(json.dumps(timer.kernels, indent=1) + "\n")
     print(f"{out}: {len(entries)} kernels, {first_run_cpu_s(entries):.0f} CPU s of compiling")
 
 
@@ -352,18 +355,21 @@ def main(argv=None) -> None:
     ap.add_argument("-o", "--output", type=Path, default=FIRST_RUN_KERNELS)
     ap.add_argument("--here", action="store_true", help="record in this process, on the "
                     "current caches (used by the cold run)")
+    ap.add_argument("--timings", type=Path, help="also write the compile time [CPU s] of "
+                    "every dispatcher of the cold run to this JSON file")
     args = ap.parse_args(argv)
     if args.action == "worker":
         print(json.dumps(_compile(json.loads(args.share))))
         return
     if args.here:
-        _record(args.output)
+        _record(args.output, args.timings)
         return
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, NUMBA_CACHE_DIR=str(Path(tmp) / "numba"),
                    GUSTENV_CACHE_DIR=str(Path(tmp) / "gustenv"), GUSTENV_PRECOMPILE="0")
+        extra = ["--timings", str(args.timings.resolve())] if args.timings else []
         subprocess.run([sys.executable, "-m", "gustenv.compilation", "record", "--here",
-                        "-o", str(args.output.resolve())], env=env, check=True)
+                        "-o", str(args.output.resolve()), *extra], env=env, check=True)
 
 
 if __name__ == "__main__":

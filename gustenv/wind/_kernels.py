@@ -15,7 +15,7 @@ __all__ = ["sample_grid"]
 _EPS = 1e-9  # tolerance in grid units for points exactly on a non-periodic boundary
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _locate(q, n, periodic):
     """Lower index, upper index and fraction of grid coordinate ``q``; i0 < 0 if outside."""
     if n == 1:
