@@ -254,12 +254,15 @@ def _shares(entries: list[dict], n: int) -> tuple[list[list[dict]], list[float]]
 @dataclass(frozen=True)
 class Precompiled:
     """What :func:`precompile` did: ``kernels`` compiled by ``workers`` processes (this one
-    included) in ``wall_s`` seconds; ``failed`` the kernels left to compile when called."""
+    included) in ``wall_s`` seconds; ``failed`` the kernels left to compile when called;
+    ``cpu_s`` the CPU seconds of each process (this one's share first, then each worker's
+    whole process, its imports included)."""
 
     kernels: int
     workers: int
     wall_s: float
     failed: tuple[str, ...] = ()
+    cpu_s: tuple[float, ...] = ()
 
 
 def precompile(workers: int | None = None, on_start: Callable[[int, float], None] | None = None,
@@ -302,11 +305,15 @@ def precompile(workers: int | None = None, on_start: Callable[[int, float], None
         procs = [(subprocess.Popen([sys.executable, "-m", "gustenv.compilation", "worker",
                                     json.dumps(job)], stdout=subprocess.PIPE, stderr=errors,
                                    text=True), job) for job in jobs[1:]]
+        c0 = time.process_time()
         done = _compile(jobs[0])
+        proc_cpu = [time.process_time() - c0]
         for proc, job in procs:
             out = proc.communicate()[0]
             if proc.returncode == 0:
-                done += [tuple(d) for d in json.loads(out)]
+                res = json.loads(out)
+                done += [tuple(d) for d in res["done"]]
+                proc_cpu.append(res["cpu_s"])
             else:                        # the worker died (memory?): compile when called
                 done += [(kernel, 0.0, f"worker exit code {proc.returncode}")
                          for kernel, _ in job]
@@ -316,7 +323,10 @@ def precompile(workers: int | None = None, on_start: Callable[[int, float], None
         if error:
             log.warning("precompiling %s failed (%s); it compiles when called", kernel, error)
             failed.append(kernel)
-    return Precompiled(len(missing), workers, time.perf_counter() - t0, tuple(failed))
+    wall = time.perf_counter() - t0
+    log.info("compiled %d first-run kernels on %d cores in %.0f s; CPU s per process: %s",
+             len(missing), workers, wall, ", ".join(f"{c:.1f}" for c in proc_cpu))
+    return Precompiled(len(missing), workers, wall, tuple(failed), tuple(proc_cpu))
 
 
 #: README command 1 (``--plot`` added by the caller).
@@ -359,7 +369,8 @@ def main(argv=None) -> None:
                     "every dispatcher of the cold run to this JSON file")
     args = ap.parse_args(argv)
     if args.action == "worker":
-        print(json.dumps(_compile(json.loads(args.share))))
+        done = _compile(json.loads(args.share))
+        print(json.dumps({"done": done, "cpu_s": time.process_time()}))
         return
     if args.here:
         _record(args.output, args.timings)

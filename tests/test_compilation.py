@@ -50,6 +50,7 @@ def test_precompile_fills_the_cache_in_worker_processes(tmp_path, monkeypatch):
     res = precompile(workers=2, path=listed, on_start=lambda n, s: started.append((n, s)))
     assert started == [(2, 5.0)]
     assert res.kernels == 3 and res.workers == 2
+    assert len(res.cpu_s) == 2 and res.cpu_s[1] > 0.0   # this share, the worker's process
     assert res.failed == ("gustenv.structure.rotations:skew",)
     names = sorted(p.name.split("-")[0] for p in (tmp_path / "numba").rglob("*.nbi"))
     assert names == ["rotations.cross", "rotations.quat_mul"]
