@@ -1,7 +1,9 @@
 """Allocation-free small-vector algebra for the element kernels (numba, tuples on the stack).
 
 3-vectors are 3-tuples, quaternions 4-tuples ``(w, x, y, z)``, 3x3 matrices row-major 9-tuples.
-complex128 only (the complex step); small-angle branches use Taylor series.
+complex128 (the complex step) or float64 (the real residual of :mod:`_tangent`,
+:func:`gustenv.structure.rotations.rotmat_rows`); small-angle branches use Taylor series;
+the transcendental helpers below are complex-step only.
 Same conventions as :mod:`gustenv.structure.rotations` (which the tests compare against).
 
 Note for developers: numba's on-disk cache (``cache=True``) of a kernel is not invalidated when

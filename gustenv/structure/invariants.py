@@ -13,7 +13,7 @@ import numpy as np
 from gustenv.structure import _kernels as K
 from gustenv.structure.assembly import BeamState
 from gustenv.structure.beam import Beam
-from gustenv.structure.loads import raw_strains
+from gustenv.structure.loads import raw_gauss_strains
 
 __all__ = ["kinetic_energy", "strain_energy", "linear_momentum", "angular_momentum"]
 
@@ -51,7 +51,7 @@ def kinetic_energy(beam: Beam, state: BeamState) -> float:
 
 def strain_energy(beam: Beam, state: BeamState) -> float:
     """Elastic strain energy [J] (2-point Gauss integration)."""
-    eps = raw_strains(beam, state, np.arange(beam.n_elements)) - beam._eps0
+    eps = raw_gauss_strains(beam, state, np.arange(beam.n_elements)) - beam._eps0
     return 0.5 * float(np.einsum("egi,eij,egj,g,eg->", eps, beam.stiffness, eps, K.WK,
                                  beam._jk))
 

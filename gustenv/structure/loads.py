@@ -52,11 +52,11 @@ def gauss_section_loads(beam: Beam, state: BeamState, elements=None) -> np.ndarr
     """
     idx = np.arange(beam.n_elements) if elements is None else \
         np.array([int(e) for e in elements], dtype=np.int64)
-    eps = raw_strains(beam, state, idx) - beam._eps0[idx]
+    eps = raw_gauss_strains(beam, state, idx) - beam._eps0[idx]
     return np.einsum("egj,eij->egi", eps, beam.stiffness[idx])
 
 
-def raw_strains(beam: Beam, state: BeamState, elements: np.ndarray) -> np.ndarray:
+def raw_gauss_strains(beam: Beam, state: BeamState, elements: np.ndarray) -> np.ndarray:
     """Raw strain measures ``[Lambda^T x', T(phi) phi']`` in B at the 2 stiffness Gauss points
     of ``elements`` (int array), (n, 2, 6) [-, 1/m] (``beam._eps0`` not removed)."""
     el = beam.elements[elements]
