@@ -84,16 +84,20 @@ class NumericsConfig:
 
 @dataclass(frozen=True)
 class RunConfig:
-    """Spin-up and sampling window [s]; progress and checkpoint intervals [steps]."""
+    """Spin-up and sampling window [s]; progress and checkpoint intervals [steps];
+    ``equilibrate``: relaxation time [s] of the mean-wind equilibration while the target grid
+    adapts (:mod:`les.equilibrate`; 0: off)."""
 
     spinup: float = 0.0
     duration: float = 10.0
     progress_every: int = 10
     checkpoint_every: int = 500
+    equilibrate: float = 0.0
 
     def __post_init__(self):
         _positive("run.spinup [s]", self.spinup, allow_zero=True)
         _positive("run.duration [s]", self.duration)
+        _positive("run.equilibrate [s]", self.equilibrate, allow_zero=True)
         for name in ("progress_every", "checkpoint_every"):
             v = getattr(self, name)
             if int(v) != v or v < 1:
@@ -164,6 +168,10 @@ class Config:
             raise ValueError(f"run.spinup = {self.run.spinup} s is not longer than the "
                              f"coarse stages ({coarse_time} s): no time is left to adapt on "
                              f"the target grid before sampling")
+        if self.run.equilibrate and self.adapt_time < 2 * self.run.equilibrate:
+            raise ValueError(f"run.equilibrate = {self.run.equilibrate} s needs an adapt phase "
+                             f"on the target grid of at least 2 x {self.run.equilibrate} s; "
+                             f"run.spinup leaves {self.adapt_time:g} s after the coarse stages")
 
     def stage_grids(self) -> list[Grid]:
         """The grids of the coarse spin-up stages (coarsest first)."""

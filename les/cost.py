@@ -141,7 +141,10 @@ def estimate_cost(cfg: Config, us_per_point_step: float | None = None,
     stages = [stage(f"spinup {i + 1} ({s.coarsen}x)", sg, s.duration)
               for i, (s, sg) in enumerate(zip(cfg.stages, cfg.stage_grids()))]
     if cfg.adapt_time > 0:
-        stages.append(stage("adapt" if cfg.stages else "spinup", g, cfg.adapt_time))
+        name = "adapt" if cfg.stages else "spinup"
+        if cfg.run.equilibrate:
+            name += f" (relax {cfg.run.equilibrate:g} s)"
+        stages.append(stage(name, g, cfg.adapt_time))
     stages.append(stage("sample", g, cfg.run.duration,
                         clip=min(cfg.output.interval, cfg.output.stats_interval)))
     nsnap = int(np.floor(cfg.run.duration / cfg.output.interval + 1e-9)) + 1

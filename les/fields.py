@@ -62,7 +62,7 @@ def field_path(case: str, resolution: str = "laptop", root=None) -> Path:
 
 #: Metadata keys that identify the physics and numerics of a run (not where or when it ran).
 IDENTITY_KEYS = ("case", "u_star", "z0", "seed", "time_offset", "domain_lx", "domain_ly",
-                 "domain_lz", "grid_nx", "grid_ny", "grid_nz", "alpha_f", "stages")
+                 "domain_lz", "grid_nx", "grid_ny", "grid_nz", "alpha_f", "stages", "equilibrate")
 
 
 def config_metadata(cfg: Config) -> dict:
@@ -72,6 +72,7 @@ def config_metadata(cfg: Config) -> dict:
                 seed=cfg.numerics.seed, time_offset=cfg.run.spinup, domain_lx=g.lx,
                 domain_ly=g.ly, domain_lz=g.lz, grid_nx=g.nx, grid_ny=g.ny, grid_nz=g.nz,
                 alpha_f=cfg.numerics.alpha_f, config=cfg.source,
+                equilibrate=cfg.run.equilibrate,
                 stages=";".join(f"{s.coarsen}x:{s.duration:g}s" for s in cfg.stages),
                 generator="les (gustenv) neutral ABL LES, sixth-order compact, RK3")
 

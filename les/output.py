@@ -117,6 +117,7 @@ class Statistics:
         self.spec = {c: np.zeros((len(self.k_spec), nx // 2 + 1)) for c in "uvw"}
         self.times: list[float] = []
         self.u_star: list[float] = []
+        self.U_series: list[np.ndarray] = []   # U(z) of every sample (momentum storage)
 
     def sample(self, model) -> None:
         """Add the model's current state (collective over the ranks)."""
@@ -147,6 +148,7 @@ class Statistics:
         self.n += 1
         self.times.append(model.time)
         self.u_star.append(model.friction_velocity())
+        self.U_series.append(np.array(U, float))
 
     def means(self) -> dict:
         """Time-averaged profiles (dict of arrays) and spectra."""
@@ -163,6 +165,7 @@ class Statistics:
         st.update({f"spec_{c}": s for c, s in self.spec.items()})
         st["times"] = np.asarray(self.times, float)
         st["u_star"] = np.asarray(self.u_star, float)
+        st["U_series"] = np.asarray(self.U_series, float).reshape(-1, self.z.size)
         st["n"] = np.asarray(self.n)
         return st
 
@@ -174,6 +177,7 @@ class Statistics:
             self.spec[c] = np.array(st[f"spec_{c}"])
         self.times = list(np.array(st["times"]))
         self.u_star = list(np.array(st["u_star"]))
+        self.U_series = list(np.array(st["U_series"])) if "U_series" in st else []
         self.n = int(st["n"])
 
     def write(self, path, model, **attrs) -> Path:
@@ -197,6 +201,8 @@ class Statistics:
                 f.create_dataset(f"E_{c}", data=m[f"E_{c}"])
             f.create_dataset("time", data=np.asarray(self.times))
             f.create_dataset("u_star_series", data=np.asarray(self.u_star))
+            if len(self.U_series) == self.n:
+                f.create_dataset("U_series", data=np.asarray(self.U_series, float))
         return Path(path)
 
 
@@ -267,7 +273,8 @@ class History:
 
     Every sample stores the time [s], u* [m/s] from the mean wall stress, the resolved
     turbulent kinetic energy ½⟨u'ᵢu'ᵢ⟩ averaged over the domain (trapezoid in z) [m²/s²],
-    and the profiles U(z), σ_u(z), σ_w(z) [m/s] on the node heights of the grid. u* is the
+    the spin-up body force [m/s²] (:mod:`les.equilibrate`; 0 without it) and the profiles
+    U(z), σ_u(z), σ_w(z) [m/s] on the node heights of the grid. u* is the
     one of the last right-hand side (the last RK3 substep of the step).
 
     Parameters
@@ -276,7 +283,7 @@ class History:
         Node heights of the grid [m].
     """
 
-    SERIES = ("time", "u_star", "tke")
+    SERIES = ("time", "u_star", "tke", "body_force")
     PROFILES = ("U", "sigma_u", "sigma_w")
 
     def __init__(self, z: np.ndarray):
@@ -298,6 +305,7 @@ class History:
         wz[0] = wz[-1] = 0.5
         tke = 0.5 * float(wz @ (var[0] + var[1] + var[2])) / wz.sum()
         vals = {"time": model.time, "u_star": model.friction_velocity(), "tke": tke,
+                "body_force": model.body_force,
                 "U": means[0], "sigma_u": np.sqrt(var[0]), "sigma_w": np.sqrt(var[2])}
         for k, v in vals.items():
             self.rows[k].append(np.array(v, float))
@@ -329,8 +337,9 @@ class History:
         with h5py.File(path, "r") as f:
             t = f["time"][()]
             keep = t <= until + 1e-9 * max(1.0, abs(until))
-            for k in self.rows:
-                self.rows[k] = list(f[k][()][keep])
+            for k in self.rows:  # a history written before a series existed: nan
+                self.rows[k] = (list(f[k][()][keep]) if k in f
+                                else [np.nan] * int(keep.sum()))
 
 
 def read_history(path) -> dict:

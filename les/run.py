@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from les.config import Config
+from les.equilibrate import MeanWindEquilibration
 from les.fields import config_metadata
 import h5py
 
@@ -109,6 +110,7 @@ class Run:
         self.stage_ends = list(np.cumsum([s.duration for s in c.stages]))
         self._cpu_before = 0.0      # CPU seconds of earlier sessions (from a checkpoint)
         self._cpu0 = _cpu_now()
+        self.equilibration: MeanWindEquilibration | None = None
 
     # ------------------------------------------------------------------ helpers
     def _new_model(self, grid: Grid) -> LES:
@@ -296,6 +298,12 @@ class Run:
                 m.initialize(c.numerics.seed, c.numerics.perturbation)
                 m.refresh_diagnostics()
             isnap = istat = 0
+        eq = None
+        if c.run.equilibrate:
+            eq = MeanWindEquilibration(c.case.u_star, c.run.equilibrate,
+                                       tau_filtered=counters.get("equilibrate_tau")
+                                       if resumed_target else None)
+        self.equilibration = eq
         spool = (SnapshotSpool(self.folder, self.nsnap, self.nlev, c.grid.ny, c.grid.nx,
                                resume=resumed_target) if self.root else None)
         t_end = c.run.spinup + c.run.duration
@@ -321,6 +329,8 @@ class Run:
                 events.append(self._stat_time(istat))
             dt = c.numerics.dt if c.numerics.dt is not None else m.cfl_dt(c.numerics.cfl)
             dt = min(dt, min(events) - m.time)
+            adapting = m.time < c.run.spinup - tol
+            m.body_force = eq.force(m, dt) if eq is not None and adapting else 0.0
             info = m.step(dt)
             session_steps += 1
             self._progress(m, info, session_steps, wall0, t_session0, t_end, label)
@@ -351,9 +361,11 @@ class Run:
 
     def _checkpoint(self, isnap: int, istat: int) -> None:
         self._cpu_at_checkpoint = self.cpu_seconds()
-        write_checkpoint(self.checkpoint_path, self.model,
-                         {"isnap": isnap, "istat": istat,
-                          "cpu_seconds": self._cpu_at_checkpoint}, self.stats)
+        counters = {"isnap": isnap, "istat": istat, "cpu_seconds": self._cpu_at_checkpoint}
+        eq = self.equilibration
+        if eq is not None and eq.tau_filtered is not None:
+            counters["equilibrate_tau"] = eq.tau_filtered
+        write_checkpoint(self.checkpoint_path, self.model, counters, self.stats)
         g = self.cfg.grid
         self._write_history(self.history, self.history_path, "target", g)
 

@@ -111,6 +111,9 @@ class LES:
         self._cs_delta_sq_1d = np.ascontiguousarray(self.cs_delta_sq[:, 0, 0])
         self._tau_buffer = None  # Smagorinsky stresses of the last right-hand side
         self.F = self.u_star ** 2 / grid.lz if self.forcing else 0.0
+        #: Extra uniform body force along x [m/s²] a spin-up strategy may set
+        #: (:mod:`les.equilibrate`); 0 for the physics proper.
+        self.body_force = 0.0
         # conservation defect of the one-sided stress derivative: with trapezoid weights W,
         # W·D τ = τ(H) − τ(0) + c·τ, where c ⊥ {1, z, z²}; removing c·τ/W_0 at the wall node
         # makes the wall flux enter exactly and keeps linear profiles exact.
@@ -263,8 +266,8 @@ class LES:
         ru = -(0.5 * (u * ux + v * uy + w * uz) + dfx[0] + dfx[3] + dz_adv[:, 0] + dz_tau[:, 0])
         rv = -(0.5 * (u * vx + v * vy + w * vz) + dfx[1] + dfx[4] + dz_adv[:, 1] + dz_tau[:, 1])
         rw = -(0.5 * (u * wx + v * wy + w * wz) + dfx[2] + dfx[5] + dz_w)
-        if self.F:
-            ru += self.F
+        if self.F or self.body_force:
+            ru += self.F + self.body_force
         rw[0] = 0.0
         rw[-1] = 0.0
         return ru, rv, rw

@@ -7,6 +7,8 @@ check                                   pass band
 =====================================  ===========================================
 mean wall stress / u*²                  1 ± 0.05
 total stress −(⟨u'w'⟩ + ⟨τ13⟩)/u*²      within 0.15 of 1 − z/H (0.1 H … 0.9 H)
+momentum budget: total + storage        within 0.05 of 1 − z/H (wall, 0.1 H … 0.9 H);
+  (:func:`momentum_storage`)            only where the file has the U(z) series
 mean profile vs log law                 within 10 % between 2Δz and 0.25 H
 Φ_m = (κ z/u*) ∂U/∂z                    0.6 … 1.8 in 0.05 … 0.2 H
 σ_u/u*, σ_w/u* at 0.1 H                 1.6 … 2.6 and 0.8 … 1.35
@@ -30,7 +32,8 @@ from les.config import config_from_dict
 from les.run import Run
 from les.sgs import KAPPA
 
-__all__ = ["Check", "evaluate", "format_table", "validation_config", "run_validation"]
+__all__ = ["Check", "evaluate", "format_table", "momentum_storage", "validation_config",
+           "run_validation"]
 
 log = logging.getLogger(__name__)
 
@@ -74,6 +77,12 @@ def evaluate(stats: dict, u_star: float, z0: float, H: float, dz: float) -> list
     dev = float(np.max(np.abs(total[sel] - (1 - z[sel] / H))))
     checks.append(Check("total stress vs 1 - z/H (max dev.)", f"{dev:.3f}", "<= 0.15",
                         dev <= 0.15))
+    if "U_series" in stats:
+        storage = momentum_storage(z, stats["time"], stats["U_series"]) / us2
+        sel_b = _in_band(z, H, 0.1, 0.9) | (z == 0)
+        res = float(np.max(np.abs(total[sel_b] + storage[sel_b] - (1 - z[sel_b] / H))))
+        checks.append(Check("momentum budget: total stress + storage vs 1 - z/H (wall, "
+                            "0.1..0.9H; max dev.)", f"{res:.3f}", "<= 0.05", res <= 0.05))
     sel = (z >= 2 * dz - 1e-9) & (z <= 0.25 * H + 1e-9)
     loglaw = u_star / KAPPA * np.log(z[sel] / z0)
     err = float(np.max(np.abs(np.asarray(stats["U"])[sel] / loglaw - 1)))
@@ -106,6 +115,25 @@ def evaluate(stats: dict, u_star: float, z0: float, H: float, dz: float) -> list
     checks.append(Check("spectral slope of u, 1/z <= k <= k_c/3", txt, "-5/3 ± 0.5",
                         bool(abs(slope + 5 / 3) <= 0.5)))
     return checks
+
+
+def momentum_storage(z, times, U_series) -> np.ndarray:
+    """Momentum storage S(z) = ∫_z^H ∂U/∂t dz' [m²/s²] over a sampling window.
+
+    ∂U/∂t is the least-squares slope of the plane-mean wind at each node over the samples
+    (``U_series``, shape (n, nz), at ``times`` [s]); the integral is the trapezoid rule. In
+    the periodic box with forcing F = u*²/H the plane-mean momentum budget integrated from z
+    to the free-slip top is T(z) = F (H − z) − S(z), T the total (resolved + SGS) stress: a
+    window whose mean wind drifts shows T ≠ u*²(1 − z/H) by exactly S.
+    """
+    z = np.asarray(z, float)
+    t = np.asarray(times, float)
+    U = np.asarray(U_series, float).reshape(t.size, z.size)
+    if t.size < 2:
+        raise ValueError(f"momentum storage needs >= 2 samples, got {t.size}")
+    dUdt = np.polyfit(t - t.mean(), U, 1)[0]
+    seg = 0.5 * (dUdt[1:] + dUdt[:-1]) * np.diff(z)
+    return np.concatenate([np.cumsum(seg[::-1])[::-1], [0.0]])
 
 
 def format_table(checks: list[Check]) -> str:
@@ -142,6 +170,8 @@ def stats_from_file(path) -> dict:
     with h5py.File(path, "r") as f:
         st = {k: f[k][()] for k in ("z", "U", "dUdz", "uu", "ww", "uw", "tau13", "kx", "E_u",
                                      "z_spectra")}
+        if "U_series" in f:
+            st["U_series"], st["time"] = f["U_series"][()], f["time"][()]
     st["wall_stress"] = st["tau13"][0]
     return st
 

@@ -54,6 +54,7 @@ def test_settling_time_finds_the_first_stationary_window(tmp_path):
             self.grid = type("G", (), {"nx": 2, "ny": 1})()
             self.u = np.ones((5, 1, 2)) + np.arange(2)[None, None, :]
             self.v = self.w = np.zeros((5, 1, 2))
+            self.body_force = 0.0
 
         def friction_velocity(self):
             return self._us

@@ -66,11 +66,13 @@ def test_phi_m_from_the_compact_derivative():
 
 
 def test_validate_quick_pipeline(tmp_path, capsys):
-    """`les validate --quick` runs the smoke case end to end and writes the 7-row table
-    (exit status 1 = some statistical check failed, as expected for 20 steps on 16×8×13)."""
+    """`les validate --quick` runs the smoke case end to end and writes the 8-row table (the
+    momentum budget from the run's U(z) series included; exit status 1 = some statistical
+    check failed, as expected for 20 steps on 16×8×13)."""
     from les.cli import main
     code = main(["validate", "--quick", "--quiet", "--output", str(tmp_path / "v")])
     assert code in (0, 1)
     table = (tmp_path / "v" / "validation.md").read_text()
-    assert table.count("\n| ") == 8  # header + 7 checks
+    assert table.count("\n| ") == 9  # header + 8 checks
+    assert "momentum budget" in table
     assert "wall stress / u*^2" in capsys.readouterr().out
