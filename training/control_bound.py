@@ -88,6 +88,28 @@ def response_matrices(env, seed, n_steps, eps=1e-3, base=None):
     return [y.ravel() for y in y0], Ts
 
 
+def rows(y0, Ts, phi, step_max, lam, mu=1.0, rho=1.0, alpha=1.0):
+    """The least-squares rows (A, b) of one seed's cost in the unknowns ``x``, u = Phi x.
+
+    ``phi`` None: the unknowns are the action sequence itself (Phi = I). Terms: OOP and
+    torsion RMS over their open-loop values (torsion weighted by ``lam``), altitude ``mu``,
+    per-step increments over the rate limit ``rho``, deflections ``alpha`` (each over n).
+    """
+    (o0, t0, z0), (To, Tt, Tz) = y0, Ts
+    no, nt, nz = np.linalg.norm(o0), np.linalg.norm(t0), len(z0)
+    n_u = To.shape[1]
+    k = len(step_max)
+    n_steps = n_u // k
+    diff = np.kron(np.eye(n_steps) - np.eye(n_steps, k=-1), np.diag(1.0 / np.asarray(step_max)))
+    m = (lambda M: M) if phi is None else (lambda M: M @ phi)
+    eye = np.eye(n_u) if phi is None else phi
+    A = np.vstack([m(To) / no, np.sqrt(lam) * m(Tt) / nt, np.sqrt(mu / nz) * m(Tz) / 2.0,
+                   np.sqrt(rho / n_steps) * m(diff), np.sqrt(alpha / n_steps) * eye])
+    b = -np.concatenate([o0 / no, np.sqrt(lam) * t0 / nt, np.sqrt(mu / nz) * z0 / 2.0,
+                         np.zeros(2 * n_u)])
+    return A, b
+
+
 def pareto(y0, Ts, lambdas, step_max, mu=1.0, rho=1.0, alpha=1.0):
     """The clairvoyant optimum for each torsion weight ``lambda`` (list of dict).
 
@@ -97,17 +119,10 @@ def pareto(y0, Ts, lambdas, step_max, mu=1.0, rho=1.0, alpha=1.0):
     the actuators (peak |u| and peak increment over the rate limit) is reported, not imposed.
     """
     (o0, t0, z0), (To, Tt, Tz) = y0, Ts
-    no, nt, nz = np.linalg.norm(o0), np.linalg.norm(t0), len(z0)
-    n_u = To.shape[1]
-    k = len(step_max)
-    n_steps = n_u // k
-    diff = np.kron(np.eye(n_steps) - np.eye(n_steps, k=-1), np.diag(1.0 / np.asarray(step_max)))
+    no, nt = np.linalg.norm(o0), np.linalg.norm(t0)
     out = []
     for lam in lambdas:
-        A = np.vstack([To / no, np.sqrt(lam) * Tt / nt, np.sqrt(mu / nz) * Tz / 2.0,
-                       np.sqrt(rho / n_steps) * diff, np.sqrt(alpha / n_steps) * np.eye(n_u)])
-        b = -np.concatenate([o0 / no, np.sqrt(lam) * t0 / nt, np.sqrt(mu / nz) * z0 / 2.0,
-                             np.zeros(2 * n_u)])
+        A, b = rows(y0, Ts, None, step_max, lam, mu, rho, alpha)
         u = sla.lstsq(A, b, lapack_driver="gelsy")[0]
         o, t, z = o0 + To @ u, t0 + Tt @ u, z0 + Tz @ u
         out.append({"lambda": float(lam), "oop_change_pct": 100 * (np.linalg.norm(o) / no - 1),

@@ -31,7 +31,7 @@ import scipy.linalg as sla
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from control_bound import Sequence, response_matrices  # noqa: E402
+from control_bound import Sequence, response_matrices, rows  # noqa: E402
 
 
 def preview_history(env, seed, n_steps, components="uvw") -> np.ndarray:
@@ -59,21 +59,6 @@ def filter_basis(p: np.ndarray, lags: int, k: int) -> np.ndarray:
         lagged[ell:, ell * n_p:(ell + 1) * n_p] = p[:n - ell]
     return np.kron(lagged, np.eye(k)).reshape(n * k, lags * n_p, k).transpose(0, 2, 1) \
         .reshape(n * k, k * lags * n_p)
-
-
-def rows(y0, Ts, phi, step_max, lam, mu=1.0, rho=1.0, alpha=1.0):
-    """The least-squares rows (A, b) of one seed's cost in the filter taps."""
-    (o0, t0, z0), (To, Tt, Tz) = y0, Ts
-    no, nt, nz = np.linalg.norm(o0), np.linalg.norm(t0), len(z0)
-    n_u = To.shape[1]
-    k = len(step_max)
-    n_steps = n_u // k
-    diff = np.kron(np.eye(n_steps) - np.eye(n_steps, k=-1), np.diag(1.0 / np.asarray(step_max)))
-    A = np.vstack([To @ phi / no, np.sqrt(lam) * Tt @ phi / nt, np.sqrt(mu / nz) * Tz @ phi / 2,
-                   np.sqrt(rho / n_steps) * diff @ phi, np.sqrt(alpha / n_steps) * phi])
-    b = -np.concatenate([o0 / no, np.sqrt(lam) * t0 / nt, np.sqrt(mu / nz) * z0 / 2.0,
-                         np.zeros(2 * n_u)])
-    return A, b
 
 
 def score(y0, Ts, u, ref):
