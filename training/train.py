@@ -8,12 +8,13 @@ statistics synced) and keeps the best model. The output folder gets ``config.tom
 ``monitor.csv`` (per training episode), ``progress.csv`` (SB3's logger), ``evaluations.npz``,
 ``checkpoints/`` (model, VecNormalize and, for SAC, the replay buffer), ``best_model.zip``,
 ``model.zip`` + ``vecnormalize.pkl`` (last), ``train_summary.json`` and ``learning_curve.png``.
-Training stops at ``total_timesteps``, after ``max_wall_s`` seconds or on SIGTERM (``kill PID``:
+Training stops at ``total_timesteps``, after ``max_wall_s`` seconds (or ``max_cpu_s`` CPU
+seconds of this process) or on SIGTERM (``kill PID``:
 it saves the model and statistics first); ``--resume`` continues from the newest checkpoint. ``package.py`` copies the best model into ``training/policies``.
 
 Config sections: ``[task]`` name, fidelity ("nonlinear" default, or "linear": the task on the
 linear model, for cheap pre-training); ``[algo]`` name ("ppo" | "sac"), total_timesteps,
-max_wall_s, seed, torch_threads; ``[residual]`` base (a baseline name) and scale, or omit for
+max_wall_s, max_cpu_s, seed, torch_threads, n_envs; ``[residual]`` base (a baseline name) and scale, or omit for
 a policy that outputs the whole action; ``[history]`` entries (observation names or groups),
 length, stride: past samples appended to the policy's input (``ObservationHistory``);
 ``[env]`` extra ``HALEEnv`` keyword arguments of the training and validation envs (e.g.
@@ -181,6 +182,7 @@ def main(argv=None) -> int:
     model.set_logger(configure(str(out), ["csv"]))
     total = int(args.timesteps or algo.get("total_timesteps", 50_000))
     max_wall = float(args.max_wall_s or algo.get("max_wall_s", 3600.0))
+    max_cpu = float(algo.get("max_cpu_s", float("inf")))     # this run's CPU seconds
     ev = cfg.get("eval", {})
     t0, c0 = time.perf_counter(), time.process_time()
 
@@ -189,7 +191,8 @@ def main(argv=None) -> int:
 
     class WallClock(BaseCallback):
         def _on_step(self) -> bool:
-            return not stop and time.perf_counter() - t0 < max_wall
+            return (not stop and time.perf_counter() - t0 < max_wall
+                    and time.process_time() - c0 < max_cpu)
 
     class SaveStats(BaseCallback):
         """On a new best validation return, keep the VecNormalize statistics beside it."""
@@ -198,10 +201,22 @@ def main(argv=None) -> int:
             venv.save(str(out / "best_vecnormalize.pkl"))
             return True
 
+    class Checkpoint(CheckpointCallback):
+        """SB3's checkpoint, keeping only the newest SAC replay buffer (each is ~0.3 GB)."""
+
+        def _on_step(self) -> bool:
+            keep = super()._on_step()
+            if self.save_replay_buffer and self.n_calls % self.save_freq == 0:
+                newest = Path(self._checkpoint_path("replay_buffer_", extension="pkl"))
+                for old in newest.parent.glob("model_replay_buffer_*_steps.pkl"):
+                    if old != newest:
+                        old.unlink()
+            return keep
+
     every = int(cfg.get("output", {}).get("checkpoint_every", 2000))
     callbacks = CallbackList([
-        CheckpointCallback(every, str(out / "checkpoints"), name_prefix="model",
-                           save_replay_buffer=algo["name"] == "sac", save_vecnormalize=True),
+        Checkpoint(every, str(out / "checkpoints"), name_prefix="model",
+                   save_replay_buffer=algo["name"] == "sac", save_vecnormalize=True),
         EvalCallback(eval_venv, n_eval_episodes=int(ev.get("episodes", 2)),
                      eval_freq=int(ev.get("every", 5000)), best_model_save_path=str(out),
                      log_path=str(out), deterministic=True, callback_on_new_best=SaveStats()),
