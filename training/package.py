@@ -1,7 +1,7 @@
 """Copy a finished (or checkpointed) training run into ``training/policies/<task>/<algo>/``.
 
     python training/package.py runs/HALE-VK-regular/sac [--commit 7a6ece9] [--last]
-        [--checkpoint N]
+        [--checkpoint N] [--dest DIR] [--label LABEL]
 
 Ships ``model.zip`` (the best validation model, or the last one with ``--last``), its
 ``vecnormalize.pkl``, ``config.toml``, ``meta.json`` (algo, task, residual base and gains,
@@ -33,6 +33,8 @@ def main(argv=None) -> int:
                    help="ship checkpoints/model_<N>_steps (a run stopped before its end)")
     p.add_argument("--commit", default=None, help="commit the run was trained at")
     p.add_argument("--dest", default=None, help="default training/policies/<task>/<algo>")
+    p.add_argument("--label", default=None,
+                   help="leaderboard row label (default <algo>[-residual]:<task>)")
     args = p.parse_args(argv)
     run = Path(args.run)
     cfg = load_config(run / "config.toml")
@@ -70,7 +72,7 @@ def main(argv=None) -> int:
     residual = json.loads((run / "residual.json").read_text()) \
         if (run / "residual.json").exists() else cfg.get("residual")
     fidelity = cfg["task"].get("fidelity", "nonlinear")
-    label = f"{algo}" + ("-residual" if residual else "") + f":{task}"   # unique per task
+    label = args.label or f"{algo}" + ("-residual" if residual else "") + f":{task}"
     meta = {"algo": algo, "task": task, "label": label,
             "residual": residual, "history": cfg.get("history"), "model": which,
             "commit": args.commit or summary.get("commit"),
