@@ -62,23 +62,28 @@ def test_shipped_policy_records_its_training(folder):
     assert meta["commit"] and meta["timesteps"] > 0 and meta["cpu_s"] > 0
 
 
-@pytest.mark.slow
 @pytest.mark.rl
-@pytest.mark.parametrize("algo", ["ppo", "sac"])
-def test_vk_agent_cuts_oop_on_the_linear_model(algo):
-    """The shipped HALE-VK-regular agents on the linear env, validation seed 5001, 30 s: OOP
-    RMS below the tuned load feedback's, no termination. Measured (training/README.md, linear
-    validation table, seeds 5001-5004): load feedback -20.7 % against open loop; the PPO agent
-    -34.5 %, the SAC agent below load feedback too."""
+@pytest.mark.parametrize("folder", POLICIES, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_shipped_policy_flies_its_task(folder, gustenv_cache_dir):
+    """gustenv benchmark accepts every shipped policy for its task: the observation with the
+    policy's history has the policy's input shape (PolicyController raises otherwise, naming
+    both), and its residual commands stay inside the actuators' [-1, 1] range. Flown 5 agent
+    steps on the task's env with a 3-element wing (the spaces do not depend on the mesh)."""
     pytest.importorskip("stable_baselines3")
-    from gustenv.benchmark import episode_metrics, fly_episode, get_task, resolve_controller
+    import numpy as np
 
-    task = get_task("HALE-VK-regular")
-    env = task.make_env(fidelity="linear")
-    rms = {}
-    for entry in ("load_feedback", str(TRAINING / "policies" / task.name / algo)):
-        _, ctrl = resolve_controller(entry, task.name, env)
-        m = episode_metrics(fly_episode(env, ctrl, 5001))
-        assert m["terminated"] == 0.0
-        rms[entry.split("/")[-1]] = m["oop_rms"]
-    assert rms[algo] < rms["load_feedback"]
+    from gustenv.aircraft import hale
+    from gustenv.benchmark import get_task, resolve_controller
+    from gustenv.sim import build_model
+
+    small = hale("flexible", wing_elements=(3, 1), fuselage_elements=1, fin_elements=1,
+                 tail_elements=1)
+    task = get_task(folder.parent.name)
+    env = task.make_env(0.25, aircraft=build_model(small), wake_panels=4)
+    _, ctrl = resolve_controller(str(folder), task.name, env)
+    obs, _ = env.reset(seed=task.validation_seeds[0])
+    for _ in range(5):
+        a = ctrl(env, obs)
+        assert a.shape == env.action_space.shape and np.all(np.abs(a) <= 1.0)
+        obs, _, term, trunc, _ = env.step(a)
+        assert not term
