@@ -47,14 +47,14 @@ def test_config_refuses_unknown_section(tmp_path):
 
 @pytest.mark.parametrize("folder", POLICIES, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_shipped_policy_records_its_training(folder):
-    """A shipped policy folder holds what gustenv benchmark flies (model, VecNormalize
-    statistics, meta.json) and its provenance: the config it was trained with (same algo,
+    """A shipped policy folder (policies/<task>/<algo>[_variant]) holds what gustenv benchmark
+    flies (model, VecNormalize statistics, meta.json) and its provenance: the config it was trained with (same algo,
     task, history and residual scale as meta.json), a commit, steps and CPU seconds."""
     meta = json.loads((folder / "meta.json").read_text())
     cfg = load_config(folder / "config.toml")
     for f in ("model.zip", "vecnormalize.pkl", "learning_curve.png"):
         assert (folder / f).stat().st_size > 0, f"{folder} lacks {f}"
-    assert (meta["algo"], meta["task"]) == (folder.name, folder.parent.name)
+    assert (meta["algo"], meta["task"]) == (folder.name.split("_")[0], folder.parent.name)
     assert (cfg["algo"]["name"], cfg["task"]["name"]) == (meta["algo"], meta["task"])
     assert meta.get("history") == cfg.get("history")
     if cfg.get("residual"):
