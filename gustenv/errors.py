@@ -10,8 +10,8 @@ from typing import Sequence
 
 import numpy as np
 
-__all__ = ["GustenvError", "FieldBoundsError", "FieldFormatError", "ConvergenceError",
-           "TrimError", "ModelOrderError", "UnstableModelError"]
+__all__ = ["GustenvError", "FieldBoundsError", "FieldFormatError", "FieldNotFoundError",
+           "ConvergenceError", "TrimError", "ModelOrderError", "UnstableModelError"]
 
 
 class GustenvError(Exception):
@@ -24,6 +24,11 @@ class FieldBoundsError(GustenvError, ValueError):
 
 class FieldFormatError(GustenvError, ValueError):
     """A wind-field file is not in the ``gustenv.wind`` HDF5 format (or is damaged)."""
+
+
+class FieldNotFoundError(GustenvError, FileNotFoundError):
+    """A wind field a task needs is not on disk: the message lists where it was looked for and
+    the command that makes it."""
 
 
 class ConvergenceError(GustenvError, RuntimeError):

@@ -22,7 +22,7 @@ def _cmd_benchmark(args) -> int:
                          seeds=_seeds(args.seeds) if args.seeds else None,
                          duration=args.duration, output_dir=args.output,
                          progress=not args.quiet, workers=args.workers,
-                         fly_only=args.fly_only,
+                         fly_only=args.fly_only, les_field=args.les_field,
                          env_overrides={"fidelity": args.fidelity}
                          if args.fidelity != "nonlinear" else None,
                          command="gustenv " + " ".join(shlex.quote(a) for a in sys.argv[1:]))
@@ -58,6 +58,10 @@ def add_benchmark_command(subparsers):
     p.add_argument("--fidelity", choices=("nonlinear", "linear"), default="nonlinear",
                    help="fly the nonlinear env (the protocol) or its linear model (cheap "
                    "checks)")
+    p.add_argument("--les-field", default=None, metavar="PATH",
+                   help="the LES field file of an LES task (default: "
+                   "$LES_FIELDS_ROOT/les_fields/<case>_laptop/<case>_les.h5, else under the "
+                   "working directory)")
     p.add_argument("-o", "--output", default="leaderboard", help="output folder")
     p.add_argument("--workers", type=int, default=1,
                    help="processes flying episodes in parallel (default 1)")

@@ -93,9 +93,11 @@ def _slug(label: str) -> str:
     return re.sub(r"[^A-Za-z0-9_.-]+", "_", label).strip("_")
 
 
-def _episode_key(task, entry, ctrl, seed, duration, overrides) -> str:
+def _episode_key(task, entry, ctrl, seed, duration, overrides, wind=None) -> str:
     desc = {"task": task.name, "entry": entry, "seed": int(seed), "duration": duration,
             "gains": getattr(ctrl, "gains", None), "overrides": repr(overrides)}
+    if wind is not None:
+        desc["wind"] = wind
     folder = getattr(ctrl, "folder", None)
     if folder is not None:
         desc["policy"] = hashlib.sha256((Path(folder) / "model.zip").read_bytes()).hexdigest()
@@ -133,7 +135,7 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
                   duration: float | None = None, output_dir="leaderboard",
                   env_overrides: dict | None = None, progress: bool = True,
                   command: str | None = None, workers: int = 1,
-                  fly_only: bool = False) -> list[dict]:
+                  fly_only: bool = False, les_field=None) -> list[dict]:
     """Fly the protocol and write the leaderboard (see the module docstring).
 
     Parameters
@@ -160,6 +162,10 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
     fly_only : bool
         Only fly and cache the episodes of ``controllers`` (open loop is not added) and
         write nothing else: splits one leaderboard over several runs; returns [].
+    les_field : path, optional
+        The field file of an LES task (default: found by
+        :func:`~gustenv.benchmark.les_wind.find_les_field`); its identity is part of every
+        episode's cache key.
 
     Returns
     -------
@@ -183,7 +189,17 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
             entries.remove("none")
         entries.insert(0, "none")
     overrides = dict(env_overrides or {})
+    if les_field is not None:
+        if task.turbulence != "les":
+            raise ValueError(f"les_field is only for an LES task; {task.name} flies "
+                             f"{task.turbulence!r}")
+        overrides["les_field"] = str(les_field)
     env = task.make_env(duration, **overrides)
+    wind = None
+    if task.turbulence == "les":
+        from gustenv.reproduce.tasks import field_identity
+
+        wind = {"path": env.les["path"], "identity": field_identity(env.les["path"])}
     resolved = _unique_labels([(e, *resolve_controller(e, task, env)) for e in entries])
     out = Path(output_dir)
     (out / "episodes").mkdir(parents=True, exist_ok=True)
@@ -196,7 +212,7 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
     jobs = {}
     for entry, label, ctrl in resolved:
         for seed in seeds:
-            key = _episode_key(task, entry, ctrl, seed, env.duration, overrides)
+            key = _episode_key(task, entry, ctrl, seed, env.duration, overrides, wind)
             path = out / "episodes" / f"{_slug(label)}_{seed}.npz"
             if _load_cached(path, key) is None:
                 jobs[(label, seed)] = (task.name, entry, seed, env.duration, overrides, path,
@@ -222,7 +238,7 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
     for entry, label, ctrl in resolved:
         histories[label] = []
         for seed in seeds:
-            key = _episode_key(task, entry, ctrl, seed, env.duration, overrides)
+            key = _episode_key(task, entry, ctrl, seed, env.duration, overrides, wind)
             path = out / "episodes" / f"{_slug(label)}_{seed}.npz"
             if (label, seed) in jobs:
                 h = fly_episode(env, ctrl, seed)
@@ -238,7 +254,7 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
     bar.close()
     env.close()
     rows = _rows(resolved, per_episode, seeds)
-    _write(out, task, rows, per_episode, seeds, env.duration, command, overrides)
+    _write(out, task, rows, per_episode, seeds, env.duration, command, overrides, wind)
     plot_histories(histories, out / "oop_histories.png", task.name)
     plot_psd(histories, out / "load_psd.png", task.name)
     plot_actuators(histories, out / "actuator_use.png", task.name)
@@ -278,7 +294,7 @@ def _fmt(v, half=None, digits=1) -> str:
 
 
 def _write(out: Path, task, rows, per_episode, seeds, duration, command,
-           overrides=None) -> None:
+           overrides=None, wind=None) -> None:
     keys = list(rows[0])
     with open(out / "leaderboard.csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
@@ -294,7 +310,9 @@ def _write(out: Path, task, rows, per_episode, seeds, duration, command,
              f"{', '.join(map(str, seeds))}; agent step {task.control_dt:g} s. Mean ± 95 % "
              f"interval (Student t) over the episodes; % change against open loop (`none`) on "
              f"the same seeds. Loads are root moments minus trim, both wings pooled [N m]."
-             + (f" Env overrides: {overrides}." if overrides else ""), "",
+             + (f" Env overrides: {overrides}." if overrides else "")
+             + (f" Wind field `{wind['path']}` (identity {wind['identity'][:12]})."
+                if wind else ""), "",
              f"Commit `{git_commit()}`" + (f"; command: `{command}`" if command else ""), "",
              "| controller | OOP RMS [N m] | Δ OOP RMS | OOP peak [N m] | Δ peak | torsion RMS "
              "[N m] | Δ torsion | IP RMS [N m] | aileron RMS [deg] | aileron rate RMS [deg/s] "

@@ -25,6 +25,14 @@ actuators + preview (28 entries):
     crosses the air at up to 10 sin(36 deg) = 5.9 m/s sideways (176 m in 30 s), and the 40 m
     preview point and the 16 m semi-span come on top. The spacing is coarser than the paper's
     1.6 m so the box stays cheap.
+``HALE-LES-regular``
+    The 3D time-resolved LES field of the regular case (the laptop field of
+    ``les run les/configs/regular_laptop.toml``; 1000 x 500 m periodic, 150 s of snapshots),
+    found by :func:`gustenv.benchmark.les_wind.find_les_field` (``les_field=`` /
+    ``--les-field``, else ``$LES_FIELDS_ROOT``); each seed enters its own tile of the field
+    (:func:`~gustenv.benchmark.les_wind.les_entries`). Its baselines use the gains tuned on
+    ``HALE-VK-regular`` (``gains_from``): the same case, and tuning on the one LES field would
+    tune on the test air.
 """
 
 from __future__ import annotations
@@ -73,6 +81,8 @@ class Task:
         Keyword arguments of the wind generator (grid, record length).
     description : str
         One line.
+    gains_from : str, optional
+        The task whose tuned baseline gains this one uses (default its own).
     """
 
     name: str
@@ -86,6 +96,7 @@ class Task:
     observation: tuple = ("loads", "flight", "actuators", "preview")
     turbulence_options: Mapping = field(default_factory=dict)
     description: str = ""
+    gains_from: str | None = None
 
     def __post_init__(self):
         if not 30.0 <= self.duration <= 60.0:
@@ -113,13 +124,21 @@ class Task:
 
     def env_kwargs(self, duration: float | None = None, **overrides) -> dict:
         """``HALEEnv`` keyword arguments of the task (``overrides`` win, e.g. a small aircraft
-        in tests; ``duration`` shortens episodes for cheap searches)."""
+        in tests; ``duration`` shortens episodes for cheap searches). For an LES task the
+        override ``les_field`` is the field file (default: found by
+        :func:`~gustenv.benchmark.les_wind.find_les_field`), turned into the checked field and
+        the entries of the task's seeds."""
         kw = dict(turbulence=self.turbulence, case=self.case, aircraft="flexible",
                   duration=self.duration if duration is None else float(duration),
                   control_dt=self.control_dt, observation=self.observation,
                   turbulence_options={k: (np.asarray(v) if isinstance(v, (list, tuple)) else v)
                                       for k, v in self.turbulence_options.items()},
                   turbulence_pool=None)
+        if self.turbulence == "les":
+            from gustenv.benchmark.les_wind import les_env_options
+
+            kw["les_field"] = les_env_options(self, overrides.pop("les_field", None),
+                                              kw["duration"])
         kw.update(overrides)
         return kw
 
@@ -142,6 +161,9 @@ TASKS = {t.name: t for t in (
          description="1D von Karman, severe case (U10 4.74 m/s, TI 12.7 %), 30 s"),
     Task("HALE-Kaimal-severe", "kaimal", "severe", turbulence_options=_kaimal_plane(),
          description="2D Kaimal-IEC, severe case, 480 m x 27.5 m plane, 30 s"),
+    Task("HALE-LES-regular", "les", "regular", gains_from="HALE-VK-regular",
+         description="3D LES, regular case (laptop field, 1000 m x 500 m periodic), one tile "
+                     "of the field per seed, 30 s"),
 )}
 
 
@@ -156,8 +178,11 @@ def get_task(name) -> Task:
 
 
 def tuned_gains(task, controller: str) -> dict:
-    """Gains of ``controller`` tuned on ``task``'s train seeds ({} when not tuned)."""
+    """Gains of ``controller`` tuned on the train seeds of ``task`` (or of its
+    ``gains_from`` task; {} when not tuned)."""
     if not GAINS_FILE.exists():
         return {}
     data = json.loads(GAINS_FILE.read_text())
-    return dict(data.get(get_task(task).name, {}).get(controller, {}).get("gains", {}))
+    task = get_task(task)
+    name = task.gains_from or task.name
+    return dict(data.get(name, {}).get(controller, {}).get("gains", {}))

@@ -145,7 +145,8 @@ class HALEEnv(gym.Env):
     :func:`gustenv.sim.trim`, cached), deformed wing, at ``(x0, y0, altitude)`` with heading
     ``heading`` (default pi: into the +x mean wind of every built-in source; a user wind object
     defaults to into its local wind). x0 = 0 for fields periodic in x, else the downwind end of
-    the field less the aircraft's length and wake. y0 = 0, or the LES offset Y. The only
+    the field less the aircraft's length and wake. y0 = 0, or the LES offset Y (with
+    ``les_field`` entries: x0 and y0 of the reset seed's entry). The only
     randomness is the turbulence realisation (von Kármán, Kaimal) and, if asked, the LES
     offset Y, both drawn from ``self.np_random``: without those there is nothing random.
 
@@ -190,7 +191,7 @@ class HALEEnv(gym.Env):
     | actuator_limits_deg | None | dict channel -> authority [deg] (thrust: [N]) |
     | actuator_rates_deg | None | dict channel -> rate limit [deg/s] (default the aircraft's) |
     | actuator_time_constant | 0.05 | first-order actuator lag [s]; 0 for a pure rate limit |
-    | les_field | None | field file for "les", or a dict: path, offset_y (metres, "random" = one of the paper's 0, 10, 50, 200, -200 m drawn by the seed, or a sequence to draw from), start_x, mode, method |
+    | les_field | None | field file for "les", or a dict: path, offset_y (metres, "random" = one of the paper's 0, 10, 50, 200, -200 m drawn by the seed, or a sequence to draw from), start_x, mode, method; or entries: seed -> (offset_y, start_x) [m], the entry each ``reset(seed)`` flies (other seeds are refused) |
     | turbulence_options | None | keyword arguments of ``von_karman`` / ``kaimal`` / ``mann`` / ``open_field`` |
     | turbulence_pool | 16 | number of cached stochastic realisations (None: fresh seed every reset) |
     | wake_panels | 20 | UVLM wake rows (paper / SHARPy: 20) |
@@ -264,6 +265,7 @@ class HALEEnv(gym.Env):
         # ---- wind
         les = self._les_options(les_field, turbulence)
         self.les = les
+        self._entry_x = None
         self.turbulence_name = (turbulence if isinstance(turbulence, str) and
                                 turbulence in ("none", "vonkarman", "kaimal", "mann", "les") else
                                 ("file" if isinstance(turbulence, (str, Path)) else "wind"))
@@ -351,13 +353,28 @@ class HALEEnv(gym.Env):
         if les_field is None:
             return None
         opts = {"path": les_field} if isinstance(les_field, (str, Path)) else dict(les_field)
-        unknown = set(opts) - {"path", "offset_y", "start_x", "mode", "method"}
+        unknown = set(opts) - {"path", "offset_y", "start_x", "entries", "mode", "method"}
         if unknown or "path" not in opts:
             raise ValueError(f"les_field must be a path or a dict with 'path' and optionally "
-                             f"'offset_y', 'start_x', 'mode', 'method'; got {les_field!r}")
+                             f"'offset_y', 'start_x', 'entries', 'mode', 'method'; got "
+                             f"{les_field!r}")
         if turbulence != "les":
             raise ValueError(f"les_field is only used with turbulence='les'; got turbulence="
                              f"{turbulence!r}")
+        if "entries" in opts:
+            if "offset_y" in opts or "start_x" in opts:
+                raise ValueError("les_field 'entries' sets offset_y and start_x per seed; give "
+                                 "either 'entries' or 'offset_y' / 'start_x'")
+            entries = {}
+            for seed, entry in dict(opts["entries"]).items():
+                yx = tuple(float(v) for v in np.ravel(entry))
+                if int(seed) != seed or len(yx) != 2 or not all(map(math.isfinite, yx)):
+                    raise ValueError(f"les_field entries map an integer seed to finite "
+                                     f"(offset_y, start_x) [m]; got {seed!r}: {entry!r}")
+                entries[int(seed)] = yx
+            if not entries:
+                raise ValueError("les_field entries must not be empty")
+            opts["entries"] = entries
         off = opts.get("offset_y", 0.0)
         if isinstance(off, str):
             if off != "random":
@@ -436,14 +453,26 @@ class HALEEnv(gym.Env):
         ref = self.model.reference_node
         return np.array([st.pos[i, 2] - st.pos[ref, 2] for i in tips])
 
-    def _draw_episode_start(self):
+    def _draw_episode_start(self, seed: int | None = None):
         """Draw the episode's wind realisation and lateral offset (``self.wind``,
-        ``wind_seed``, ``offset_y``); return ``(wind, offset_y [m], heading [rad] or None for
-        into the wind, start x in G [m])``."""
+        ``wind_seed``, ``offset_y``), or look up the LES entry of the reset ``seed``; return
+        ``(wind, offset_y [m], heading [rad] or None for into the wind, start x in G [m])``."""
         wind, wind_seed = self.source.draw(self.np_random)
-        choices = self.les["offset_choices"] if self.les else (0.0,)
-        offset = float(choices[int(self.np_random.integers(len(choices)))]) \
-            if len(choices) > 1 else float(choices[0])
+        self._entry_x = None
+        if self.les and "entries" in self.les:
+            entries = self.les["entries"]
+            if seed is None or int(seed) not in entries:
+                raise ValueError(f"this LES env flies the entries of the seeds "
+                                 f"{min(entries)}..{max(entries)} ({len(entries)} seeds, "
+                                 f"les_field['entries']) only: reset(seed=...) with one of "
+                                 f"them; got seed {seed!r}")
+            offset, self._entry_x = entries[int(seed)]
+            choices = ()
+        else:
+            choices = self.les["offset_choices"] if self.les else (0.0,)
+        if choices:
+            offset = float(choices[int(self.np_random.integers(len(choices)))]) \
+                if len(choices) > 1 else float(choices[0])
         self.wind, self.wind_seed, self.offset_y = wind, wind_seed, offset
         heading = self.heading_arg
         if heading is None and self.source.kind != "wind":
@@ -456,7 +485,7 @@ class HALEEnv(gym.Env):
         super().reset(seed=seed)
         if options:
             raise ValueError(f"HALE-v0 reset takes no options; got {sorted(options)}")
-        wind, offset, heading, x0 = self._draw_episode_start()
+        wind, offset, heading, x0 = self._draw_episode_start(seed)
         self.sim = Simulation(self.model, wind, dt=self.dt, airspeed=self.airspeed,
                               position=(x0, offset, self.altitude), heading=heading,
                               wake_panels=self.wake_panels, trim_result=self.trim,
@@ -566,6 +595,8 @@ class HALEEnv(gym.Env):
 
     # ------------------------------------------------------------------ pieces
     def _start_x(self, wind, heading) -> float:
+        if self._entry_x is not None:
+            return float(self._entry_x)
         if self.les and self.les.get("start_x") is not None:
             return float(self.les["start_x"])
         if isinstance(wind, GridField) and not wind.periodic[0] and wind.x.size > 1:

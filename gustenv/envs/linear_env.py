@@ -123,7 +123,7 @@ class LinearHALEEnv(HALEEnv):
         gym.Env.reset(self, seed=seed)
         if options:
             raise ValueError(f"HALE-v0 reset takes no options; got {sorted(options)}")
-        wind, offset, heading, x0 = self._draw_episode_start()
+        wind, offset, heading, x0 = self._draw_episode_start(seed)
         pos0 = np.array([x0, offset, self.altitude])
         w0 = wind.velocity(pos0[None], 0.0)[0]
         if heading is None:
