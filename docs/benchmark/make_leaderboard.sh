@@ -7,11 +7,16 @@
 # STAGES (default "3 5 10"): the first N test seeds of both tasks, then more: a run stopped
 # early leaves the complete leaderboards of the last finished stage.
 # Cost: ~10-35 s of CPU per 30 s episode on a free core; 6 baselines + the agents x 10 seeds per task.
+# TASKS (default all three) selects tasks. HALE-LES-regular flies the laptop LES field of the
+# regular case at $LES_FIELDS_ROOT/les_fields/regular_laptop/regular_les.h5 (default root: the
+# repository root, where `les run les/configs/regular_laptop.toml` writes it; ~25 core-min).
 set -euo pipefail
-if [ "${RESUME:-0}" != 1 ]; then rm -rf docs/benchmark/HALE-*/episodes; fi
+export LES_FIELDS_ROOT="${LES_FIELDS_ROOT:-$PWD}"
+tasks="${TASKS:-HALE-VK-regular HALE-Kaimal-severe HALE-LES-regular}"
+if [ "${RESUME:-0}" != 1 ]; then for t in $tasks; do rm -rf "docs/benchmark/$t/episodes"; done; fi
 export OMP_NUM_THREADS=1 NUMBA_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1
 for n in ${STAGES:-3 5 10}; do
-  for task in HALE-VK-regular HALE-Kaimal-severe; do
+  for task in $tasks; do
     ctrl="none,pitch_damper,load_feedback,load_feedback@k_oop=2,preview,lqg"
     # every shipped agent on every task (an agent trained on another task tests transfer)
     for p in training/policies/*/*/; do [ -f "$p/model.zip" ] && ctrl="$ctrl,${p%/}"; done

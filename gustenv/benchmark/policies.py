@@ -94,36 +94,35 @@ class LQGBaseline:
     """The LQG regulator :class:`gustenv.linear.control.LQGController` as a baseline: designed
     at its first call on the linear model of the env's aircraft and trim (``env.linear`` on
     the linear env, else :func:`gustenv.linear.linearise` with the env's flight condition,
-    from the disk cache when built before), redesigned when the env changes.
+    from the disk cache when built before), at the env's agent step, with the gust model of
+    the env's turbulence source and case (:meth:`~gustenv.linear.control.GustModel.for_source`);
+    redesigned when the env changes.
 
     Parameters
     ----------
     effort : float
         rho, the weight of ``(u / authority)^2`` in the regulator's cost.
-    gust_sigma : float
-        Process noise of every gust input of the estimator [m/s].
     """
 
     name = "lqg"
 
-    def __init__(self, effort: float = 1.0, gust_sigma: float = 0.5):
-        if not (np.isfinite(effort) and effort > 0 and np.isfinite(gust_sigma) and
-                gust_sigma > 0):
-            raise ValueError(f"lqg effort and gust_sigma must be finite and > 0; got effort "
-                             f"{effort}, gust_sigma {gust_sigma}")
-        self.effort, self.gust_sigma = float(effort), float(gust_sigma)
+    def __init__(self, effort: float = 1.0):
+        if not (np.isfinite(effort) and effort > 0):
+            raise ValueError(f"lqg effort must be finite and > 0; got effort {effort}")
+        self.effort = float(effort)
         self._env = self._ctrl = None
 
     def __call__(self, env, obs) -> np.ndarray:
         if self._ctrl is None or self._env is not env:
             from gustenv.linear import linearise
-            from gustenv.linear.control import LQGController
+            from gustenv.linear.control import GustModel, LQGController
 
             model = getattr(env, "linear", None) or linearise(
                 env.model, airspeed=env.airspeed, dt=env.dt, wake_panels=env.wake_panels,
                 trim_result=env.trim, cache_dir=env.cache_dir)
-            self._ctrl = LQGController(model, env.authority, effort=self.effort,
-                                       gust_sigma=self.gust_sigma)
+            gust = GustModel.for_source(env.source.kind, env.case, env.altitude, env.airspeed)
+            self._ctrl = LQGController(model, env.authority, effort=self.effort, gust=gust,
+                                       steps=env.n_sub)
             self._env = env
         return self._ctrl(env, obs)
 

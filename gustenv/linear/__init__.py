@@ -8,7 +8,7 @@
 """
 
 from gustenv.linear.build import GUST_STATIONS, linear_key, linearise
-from gustenv.linear.control import LQGController
+from gustenv.linear.control import GustModel, LQGController
 from gustenv.linear.channels import CONTROL_INPUTS, GUST_INPUTS, INPUTS, KINEMATIC, OUTPUTS
 from gustenv.linear.identification import (ImpulseGust, MarkovParameters, gust_line,
                                            impulse_responses)
@@ -20,5 +20,6 @@ from gustenv.linear.spanwise import expand_inputs, hat_basis, projection, statio
 __all__ = ["linearise", "linear_key", "LinearModel", "Mode", "era", "Realisation",
            "order_for_bound", "impulse_responses", "ImpulseGust", "MarkovParameters",
            "INPUTS", "CONTROL_INPUTS", "GUST_INPUTS", "OUTPUTS", "KINEMATIC", "LQGController",
+           "GustModel",
            "balanced_truncation", "modal_form", "GUST_STATIONS", "gust_line", "expand_inputs",
            "hat_basis", "projection", "station_offsets"]
