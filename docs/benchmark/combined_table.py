@@ -1,10 +1,11 @@
 """Print the combined Markdown table of the committed leaderboards (README, docs/benchmark/README).
 
-    python docs/benchmark/combined_table.py [HALE-VK-regular HALE-Kaimal-severe]
+    python docs/benchmark/combined_table.py [HALE-VK-regular HALE-Kaimal-severe HALE-LES-regular]
 
-One row per controller found in every task's ``leaderboard.csv``: OOP RMS (mean ± 95 %), its
-change and the torsion RMS change against open loop per task, then the largest altitude
-deviation and the terminations of each task.
+One row per controller found in every task's ``leaderboard.csv`` (the cross-source table: an
+agent trained on one source flown on the others): OOP RMS (mean ± 95 %) and the changes of the
+OOP and torsion RMS against open loop per task, then the largest altitude deviation and the
+terminations of each task.
 """
 
 import csv
@@ -24,7 +25,7 @@ def main(tasks) -> int:
     short = [t.removeprefix("HALE-") for t in tasks]
     head = ["controller"]
     for s in short:
-        head += [f"{s} OOP RMS [N m]", "Δ OOP", "Δ torsion"]
+        head += [f"{s} OOP RMS [N m]", f"{s} Δ OOP / Δ torsion"]
     head += [f"max alt. dev. {' / '.join(short)} [m]", f"terminations {' + '.join(short)}"]
     print("| " + " | ".join(head) + " |")
     print("|" + "---|" * len(head))
@@ -35,7 +36,7 @@ def main(tasks) -> int:
         for d in data:
             r = d[name]
             cells += [f"{float(r['oop_rms']):.1f} ± {float(r['oop_rms_ci95']):.1f}",
-                      f"{float(r['oop_rms_change_pct']):+.1f} %",
+                      f"{float(r['oop_rms_change_pct']):+.1f} % / "
                       f"{float(r['torsion_rms_change_pct']):+.1f} %"]
         cells.append(" / ".join(f"{float(d[name]['max_altitude_deviation']):.1f}" for d in data))
         cells.append(" + ".join(f"{int(float(d[name]['terminations']))}/{d[name]['episodes']}"
@@ -45,4 +46,4 @@ def main(tasks) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:] or ["HALE-VK-regular", "HALE-Kaimal-severe"]))
+    sys.exit(main(sys.argv[1:] or ["HALE-VK-regular", "HALE-Kaimal-severe", "HALE-LES-regular"]))

@@ -41,10 +41,10 @@ def _station_model(stations=(-15.0, 0.0, 15.0)):
 
 
 def test_gust_model_statistics():
-    """The gust process of the LQG estimator (gustenv/linear/control.py docstring): its
+    """The gust process of the LQG estimator (docs/verification.md item 43): its
     stationary covariance (discrete Lyapunov equation) is the modelled Sigma: sigma^2 at
-    every station; von Karman (MIL-HDBK-1797 at 10 m: L_u = 67.37 m, L_w = 5 m, docs/
-    verification.md item 19's scales; sigma_u = TI U10 = 0.1074 * 5.41 m/s) one gust across the
+    every station; von Karman (MIL-HDBK-1797 at 10 m: L_u = 67.37 m, L_w = 5 m, item 19;
+    sigma_u = TI U10 = 0.1074 * 5.41 m/s) one gust across the
     span (stations fully correlated); Kaimal (IEC 61400-1: L_u = 8.1 * 0.7 * 10 m = 56.7 m,
     coherence exp(-10 * 0.12 r / L_u) at f -> 0) the u stations 15 m apart correlated by
     exp(-1.2 * 15 / 56.7) = 0.728 and w stations independent; the transition
