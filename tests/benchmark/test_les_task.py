@@ -122,3 +122,17 @@ def test_benchmark_on_the_tiny_field(tmp_path, small_overrides, cache_env):
     assert [r["controller"] for r in rows] == ["none", "pitch_damper"]
     assert all(r["terminations"] == 0 and np.isfinite(r["oop_rms"]) for r in rows)
     assert "f.h5` (identity" in (out / "leaderboard.md").read_text()
+
+
+def test_cli_les_field(tmp_path, capsys, cache_env):
+    """`gustenv benchmark --task HALE-LES-regular --les-field F` flies the given field (full
+    aircraft, 0.1 s); a missing file exits 2 with the command that makes the field."""
+    from gustenv.cli import main
+
+    out = tmp_path / "lb"
+    args = ["-q", "benchmark", "--task", TASK, "--controllers", "none", "--episodes", "1",
+            "--duration", "0.1", "-o", str(out)]
+    assert main([*args, "--les-field", str(tmp_path / "missing.h5")]) == 2
+    assert "les run les/configs/regular_laptop.toml" in capsys.readouterr().err
+    assert main([*args, "--les-field", str(_field(tmp_path / "f.h5"))]) == 0
+    assert "HALE-LES-regular" in (out / "leaderboard.md").read_text()
