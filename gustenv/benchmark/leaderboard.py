@@ -96,8 +96,9 @@ def _slug(label: str) -> str:
 def _episode_key(task, entry, ctrl, seed, duration, overrides, wind=None) -> str:
     desc = {"task": task.name, "entry": entry, "seed": int(seed), "duration": duration,
             "gains": getattr(ctrl, "gains", None), "overrides": repr(overrides)}
-    if wind is not None:
-        desc["wind"] = wind
+    if wind is not None:            # an LES task: the field and the seed's entry in it
+        desc["wind"] = {"identity": wind["identity"],
+                        "entry": list(wind["entries"].get(int(seed), ()))}
     folder = getattr(ctrl, "folder", None)
     if folder is not None:
         desc["policy"] = hashlib.sha256((Path(folder) / "model.zip").read_bytes()).hexdigest()
@@ -199,7 +200,8 @@ def run_benchmark(task, controllers, *, episodes: int | None = None, seeds=None,
     if task.turbulence == "les":
         from gustenv.reproduce.tasks import field_identity
 
-        wind = {"path": env.les["path"], "identity": field_identity(env.les["path"])}
+        wind = {"path": env.les["path"], "identity": field_identity(env.les["path"]),
+                "entries": env.les["entries"]}
     resolved = _unique_labels([(e, *resolve_controller(e, task, env)) for e in entries])
     out = Path(output_dir)
     (out / "episodes").mkdir(parents=True, exist_ok=True)

@@ -11,14 +11,15 @@ that makes it; there is no fallback wind.
 
 :func:`les_entries` gives every seed of the task (train, validation, test) its own tile of the
 field. The field is periodic in x and y (checked); the aircraft heads into the +x mean wind
-and crosses ``AIRSPEED * duration`` metres of air (300 m in 30 s), so one lane of the y period
-holds ``floor(Lx / 300 m)`` disjoint stretches of air, and ``ceil(n_seeds / per_lane)`` lanes
-share the y period. The tiles are taken lane by lane in the order train, validation, test, so
-the test seeds fly their own lateral band of the field. For the laptop LES field (1000 m x
-500 m, periodic) and the 46 seeds: 3 stretches of 333 m per lane, 16 lanes 31.25 m apart (the
-span is 32 m), test seeds in lanes 12-15 (y = 375-500 m). Tiles are disjoint in the frozen-air
-picture (x - U t); the LES air also evolves in time, and the aircraft drifts laterally as it
-yaws, so neighbouring lanes share some air near their edges.
+and crosses ``AIRSPEED * duration`` metres of air (300 m in 30 s), so the x period holds
+``n = floor(Lx / 300 m)`` disjoint stretches of air (frozen-air picture, x - U t); lanes
+spaced evenly across the y period take one tile per stretch. The train seeds get stretches of
+their own and the validation and test seeds the others, so a test episode never crosses air a
+train episode crosses, however far it drifts sideways (open loop drifts 17-100 m in 30 s of
+LES flight); validation and test seeds share stretches and are apart laterally only. For the
+laptop LES field (1000 m x 500 m) and the 46 seeds: 3 stretches of 333 m, train in stretches 0
+and 1 of 16 lanes 31.25 m apart (the span is 32 m), test then validation in stretch 2 of lanes
+0-9 and 10-13. The LES air also evolves in time, which the frozen picture leaves out.
 """
 
 from __future__ import annotations
@@ -98,29 +99,37 @@ def check_les_coverage(header, duration: float, altitude: float = 10.0) -> None:
                                f"{altitude:g} m needs [{lo:g}, {hi:g}] m")
 
 
-def les_entries(seeds, header, duration: float) -> dict:
-    """seed -> (offset_y, start_x) [m]: one tile of the field per seed, in the order given
-    (see the module docstring). FieldBoundsError when the field is too small for them."""
-    seeds = [int(s) for s in seeds]
+def les_entries(train, held_out, header, duration: float) -> dict:
+    """seed -> (offset_y, start_x) [m]: one tile of the field per seed, the ``train`` seeds in
+    stretches of air that no ``held_out`` (validation, test) seed enters (see the module
+    docstring). FieldBoundsError when the field is too small for them."""
+    train, held_out = [int(s) for s in train], [int(s) for s in held_out]
     x0, lx = _period(header.x)
     y0, ly = _period(header.y)
     air = AIRSPEED * float(duration)
-    per_lane = int(lx // air)
-    if per_lane < 1:
-        raise FieldBoundsError(f"LES field {header.path}: x period {lx:g} m is shorter than "
-                               f"the {air:g} m of air an episode crosses")
-    lanes = math.ceil(len(seeds) / per_lane)
+    n = int(lx // air)
+    if n < 2:
+        raise FieldBoundsError(f"LES field {header.path}: x period {lx:g} m holds {n} stretch(es)"
+                               f" of the {air:g} m of air an episode crosses; train and held-out"
+                               f" seeds need at least 2")
+    # train stretches k, held-out n - k: the fewest lanes that hold both
+    k = min(range(1, n), key=lambda k: max(math.ceil(len(train) / k),
+                                           math.ceil(len(held_out) / (n - k))))
+    lanes = max(math.ceil(len(train) / k), math.ceil(len(held_out) / (n - k)))
     width = ly / lanes
     if width < SEMI_SPAN:
-        raise FieldBoundsError(f"LES field {header.path}: {len(seeds)} seeds need {lanes} lanes "
-                               f"of the {ly:g} m y period, {width:.3g} m apart; the lanes must "
-                               f"be >= the semi-span {SEMI_SPAN:g} m apart")
-    stretch = lx / per_lane
+        raise FieldBoundsError(f"LES field {header.path}: {len(train)} train and "
+                               f"{len(held_out)} held-out seeds need {lanes} lanes of the "
+                               f"{ly:g} m y period, {width:.3g} m apart; the lanes must be >= "
+                               f"the semi-span {SEMI_SPAN:g} m apart")
+    stretch = lx / n
     out = {}
-    for k, s in enumerate(seeds):
-        lane, slot = divmod(k, per_lane)
-        # heading -x from start_x, the aircraft crosses [start_x - air, start_x] of the air
-        out[s] = (y0 + (lane + 0.5) * width, x0 + (slot + 0.5) * stretch + 0.5 * air)
+    for seeds, first, count in ((train, 0, k), (held_out, k, n - k)):
+        for i, s in enumerate(seeds):
+            lane, slot = divmod(i, count)
+            # heading -x from start_x, the aircraft crosses [start_x - air, start_x] of air
+            out[s] = (y0 + (lane + 0.5) * width,
+                      x0 + (first + slot + 0.5) * stretch + 0.5 * air)
     return out
 
 
@@ -128,11 +137,11 @@ def les_env_options(task, path=None, duration: float | None = None) -> dict:
     """The ``les_field`` argument of HALEEnv for ``task``: the file found by
     :func:`find_les_field`, checked by :func:`check_les_coverage`, and the entries of every
     seed of the task (fixed by the task's own duration, whatever ``duration`` is flown)."""
-    from gustenv.benchmark.tasks import SPLITS
     from gustenv.wind import read_header
 
     p = find_les_field(task.case, path)
     header = read_header(p)
     check_les_coverage(header, task.duration if duration is None else float(duration))
-    seeds = [s for split in SPLITS for s in task.seeds(split)]
-    return {"path": str(p), "entries": les_entries(seeds, header, task.duration)}
+    entries = les_entries(task.train_seeds, (*task.test_seeds, *task.validation_seeds),
+                          header, task.duration)
+    return {"path": str(p), "entries": entries}

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from gustenv.benchmark import TASKS, get_task, run_benchmark, tuned_gains
-from gustenv.benchmark.les_wind import SEMI_SPAN, les_entries
+from gustenv.benchmark.les_wind import les_entries
 from gustenv.errors import FieldBoundsError, FieldNotFoundError
 from gustenv.wind import GridField, read_header
 
@@ -68,31 +68,44 @@ def test_coverage_is_checked(tmp_path):
 
 
 def test_seeds_fly_disjoint_tiles(tmp_path):
-    """Every seed of the task gets its own entry, the same on every call; with the laptop
-    field's periods (1000 m x 500 m) and 30 s at 10 m/s (300 m of air per episode) the 46
-    seeds take 3 stretches of 333 m in each of 16 lanes 31.25 m apart (>= the 16 m
-    semi-span), and the test seeds fly a lateral band that no train or validation seed
-    enters. Derivation: les_wind module docstring."""
+    """Every seed of the task gets its own entry, the same on every call. With the laptop
+    field's periods (1000 m x 500 m) and 30 s at 10 m/s (300 m of air per episode, heading
+    -x from start_x) the x period holds 3 stretches of 333 m; the 32 train seeds take
+    stretches 0 and 1 of 16 lanes 31.25 m apart (>= the 16 m semi-span), the 10 test and 4
+    validation seeds stretch 2: no test episode crosses air that a train episode crosses,
+    whatever its lateral drift. Derivation: les_wind module docstring."""
     task = TASKS[TASK]
     head = read_header(_field(tmp_path / "f.h5"))
-    seeds = [*task.train_seeds, *task.validation_seeds, *task.test_seeds]
-    entries = les_entries(seeds, head, task.duration)
-    assert entries == les_entries(seeds, head, task.duration)
+    held = (*task.test_seeds, *task.validation_seeds)
+    entries = les_entries(task.train_seeds, held, head, task.duration)
+    assert entries == get_task(TASK).env_kwargs(les_field=_field(tmp_path / "long.h5",
+                                                                 t_end=40.0))["les_field"][
+        "entries"]
+    seeds = [*task.train_seeds, *held]
     ys = {s: entries[s][0] for s in seeds}
     xs = {s: entries[s][1] for s in seeds}
     assert len({(ys[s], xs[s]) for s in seeds}) == len(seeds) == 46
     lanes = sorted(set(ys.values()))
     assert len(lanes) == 16 and np.allclose(np.diff(lanes), 31.25)
-    assert 31.25 >= 2 * SEMI_SPAN - 1.0
-    for lane in lanes:        # the stretches of one lane: 300 m of air each, not overlapping
+    air = 10.0 * task.duration
+
+    def stretch(s):              # the air crossed, [start_x - 300 m, start_x], in x periods
+        return (xs[s] - air) / 1000.0, xs[s] / 1000.0
+
+    for s in task.train_seeds:
+        lo, hi = stretch(s)
+        assert 0.0 <= lo and hi <= 2 / 3 + 1e-12
+    for s in held:
+        lo, hi = stretch(s)
+        assert 2 / 3 - 1e-12 <= lo and hi <= 1.0
+    for lane in lanes:            # the stretches of one lane do not overlap
         starts = sorted(xs[s] for s in seeds if ys[s] == lane)
-        assert np.all(np.diff(starts) >= 10.0 * task.duration)
-    test_lanes = {ys[s] for s in task.test_seeds}
-    assert not test_lanes & {ys[s] for s in (*task.train_seeds, *task.validation_seeds)}
+        assert np.all(np.diff(starts) >= air)
     with pytest.raises(FieldBoundsError, match="semi-span"):
-        les_entries(range(200), head, task.duration)
-    with pytest.raises(FieldBoundsError, match="shorter than"):
-        les_entries(seeds, read_header(_field(tmp_path / "g.h5", lx=200.0)), task.duration)
+        les_entries(range(100), range(100, 150), head, task.duration)
+    with pytest.raises(FieldBoundsError, match="at least 2"):
+        les_entries(task.train_seeds, held, read_header(_field(tmp_path / "g.h5", lx=500.0)),
+                    task.duration)
 
 
 def test_env_flies_the_seed_entry(tmp_path, small_overrides, cache_env):
