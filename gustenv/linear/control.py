@@ -1,18 +1,21 @@
 """LQG load alleviation designed on the linear flight model, with a model of the turbulence.
 
-The regulator minimises, on the balanced aeroelastic state x of the model (kinematic
-integrators left out: they neither load the wing nor are detectable from the loads) and the
-gust state g,
+The regulator minimises, on the balanced aeroelastic state x of the model with its altitude
+integrator (the other kinematic integrators, heading and track, left out: they neither load
+the wing nor matter to the task) and the gust state g,
 
     J = sum_k  sum_i (y_i,k / s_i)^2 + sum_j rho (u_j,k / a_j)^2,
 
 with the weighted outputs y_i = C_i x + D_i,g g (root OOP and torsion of both wings by default,
-plus light weights on pitch rate and vertical speed so the flight path stays damped), their
+plus light weights on pitch rate, vertical speed and altitude so the flight path stays damped
+and the aircraft holds its height: without the altitude a gust feed-forward through the
+elevator let the nonlinear aircraft sink into the ground), their
 scales s_i, the controls u_j (elevator, ailerons) and their authorities a_j:
 ``K = (R + B^T P B)^-1 B^T P A`` with P from :func:`scipy.linalg.solve_discrete_are` on the
 augmented system ``[x; g]`` (the gust block is uncontrollable and stable, so K holds a gust
 feed-forward). A steady-state Kalman filter (the dual Riccati equation) estimates ``[x; g]``
-from the measured root loads, body rates, pitch, roll, alpha, airspeed and vertical speed.
+from the measured root loads, body rates, pitch, roll, alpha, airspeed, vertical speed and
+altitude.
 
 The gust inputs of the model (:mod:`gustenv.linear.spanwise`: forward and vertical gusts at
 K spanwise stations, one lateral gust) are a :class:`GustModel`: each component a first-order
@@ -47,13 +50,13 @@ __all__ = ["LQGController", "GustModel", "DEFAULT_WEIGHTS", "MEASUREMENTS"]
 
 #: output -> scale s_i of the regulator's cost (N m, rad/s, m/s)
 DEFAULT_WEIGHTS = {"oop_right": 500.0, "oop_left": 500.0, "torsion_right": 100.0,
-                   "torsion_left": 100.0, "q": 0.5, "vertical_speed": 2.0}
+                   "torsion_left": 100.0, "q": 0.5, "vertical_speed": 2.0, "altitude": 10.0}
 
 #: outputs the estimator reads, with their measurement noise (SI)
 MEASUREMENTS = {"torsion_right": 1.0, "oop_right": 5.0, "ip_right": 5.0, "torsion_left": 1.0,
                 "oop_left": 5.0, "ip_left": 5.0, "p": 1e-3, "q": 1e-3, "r": 1e-3,
                 "pitch": 1e-3, "roll": 1e-3, "alpha": 1e-3, "airspeed": 0.01,
-                "vertical_speed": 0.01}
+                "vertical_speed": 0.01, "altitude": 0.01}
 
 _COMPONENTS = {"gust_forward": 0, "gust_left": 1, "gust_up": 2}
 _IEC_COHERENCE = 10.0 * 0.12        # a_c b_c of the IEC exponential coherence at f -> 0
@@ -174,6 +177,8 @@ class LQGController:
         self.gust = GustModel.for_source("vonkarman") if gust is None else gust
         self.steps = int(steps)
         n = int(model.info.get("aero_order", model.order))
+        if n < model.order and "altitude" in model.output_index:
+            n += 1              # the altitude integrator, the first kinematic state
         self.controls = tuple(c for c in model.controls if c in authority)
         if not self.controls:
             raise ValueError(f"no control of the model {model.controls} has an authority in "
@@ -247,7 +252,8 @@ class LQGController:
                   "p": fs["omega_A"][0], "q": fs["omega_A"][1], "r": fs["omega_A"][2],
                   "pitch": fs["pitch"] - tr.alpha, "roll": fs["roll"],
                   "alpha": fs["alpha"] - tr.alpha, "airspeed": fs["airspeed"] - env.airspeed,
-                  "vertical_speed": fs["velocity_G"][2]}
+                  "vertical_speed": fs["velocity_G"][2],
+                  "altitude": fs["position"][2] - env.altitude}
         y = np.array([values[k] for k in self.meas])
         centre = {"elevator": tr.elevator}
         u_last = np.array([env.position[c] - centre.get(c, 0.0) for c in self.controls])
