@@ -41,7 +41,7 @@ def _station_model(stations=(-15.0, 0.0, 15.0)):
 
 
 def test_gust_model_statistics():
-    """The gust process of the LQG estimator (docs/verification.md item 43): its
+    """The gust process of the LQG estimator (docs/verification.md item 44): its
     stationary covariance (discrete Lyapunov equation) is the modelled Sigma: sigma^2 at
     every station; von Karman (MIL-HDBK-1797 at 10 m: L_u = 67.37 m, L_w = 5 m, item 19;
     sigma_u = TI U10 = 0.1074 * 5.41 m/s) one gust across the
