@@ -5,10 +5,13 @@
 >>> lin.eigen()[:3]                        # modes: frequency, damping, name
 >>> y = lin.step({"elevator": 0.01}, gust=[0.0, 0.0, 0.5])     # uniform across the span
 >>> lin.gust_line, lin.inputs              # where a field is sampled; the station inputs
+>>> flutter_speed(patil_wing(8, 8), [31.5, 32.5], rho=0.0889).speed    # a clamped wing
 """
 
 from gustenv.linear.build import GUST_STATIONS, linear_key, linearise
 from gustenv.linear.control import LQGController
+from gustenv.linear.flutter import (FlutterResult, WingModel, clamped_simulation, flutter_speed,
+                                    linearise_clamped)
 from gustenv.linear.channels import CONTROL_INPUTS, GUST_INPUTS, INPUTS, KINEMATIC, OUTPUTS
 from gustenv.linear.identification import (ImpulseGust, MarkovParameters, gust_line,
                                            impulse_responses)
@@ -21,4 +24,5 @@ __all__ = ["linearise", "linear_key", "LinearModel", "Mode", "era", "Realisation
            "order_for_bound", "impulse_responses", "ImpulseGust", "MarkovParameters",
            "INPUTS", "CONTROL_INPUTS", "GUST_INPUTS", "OUTPUTS", "KINEMATIC", "LQGController",
            "balanced_truncation", "modal_form", "GUST_STATIONS", "gust_line", "expand_inputs",
-           "hat_basis", "projection", "station_offsets"]
+           "hat_basis", "projection", "station_offsets", "linearise_clamped", "flutter_speed",
+           "WingModel", "FlutterResult", "clamped_simulation"]

@@ -42,11 +42,11 @@ from gustenv.linear.channels import (CONTROL_INPUTS, GUST_INPUTS, LATERAL_OUTPUT
                                      flight_axes, output_vector, trim_reference)
 from gustenv.linear.spanwise import (hat_basis, line_weights, parse_channel,
                                      station_offsets)
-from gustenv.wind.base import WindField, as_points, as_time
+from gustenv.wind.base import WindField, as_points, as_time, as_vector3
 
 __all__ = ["ImpulseGust", "MarkovParameters", "impulse_responses", "gust_lead_distance",
            "DEFAULT_AMPLITUDES", "mirror_matrix", "SYMMETRIC_INPUTS", "ANTISYMMETRIC_INPUTS",
-           "MIRRORED_INPUTS", "gust_line", "mirrored_input"]
+           "MIRRORED_INPUTS", "gust_line", "mirrored_input", "fly_all"]
 
 log = logging.getLogger(__name__)
 
@@ -100,8 +100,10 @@ def mirror_matrix(outputs=OUTPUTS) -> np.ndarray:
 
 
 class ImpulseGust(WindField):
-    """A frozen gust pulse: ``amplitude * direction * max(0, 1 - |s - s0| / width)``, with
-    ``s = (p - origin) . axis`` the distance along the horizontal flight direction ``axis`` [m].
+    """A gust pulse: ``amplitude * direction * max(0, 1 - |s - s0| / width)``, with
+    ``s = (p - origin - convection_velocity t) . axis`` the distance along the horizontal
+    flight direction ``axis`` [m]; frozen in G by default (a flying aircraft meets it), or
+    convected with the free stream past a clamped wing.
 
     Across the span it is uniform, or with ``stations`` (ascending lateral offsets [m] along
     ``lateral``, from ``origin``) and ``station`` j it has the hat shape ``phi_j``
@@ -109,7 +111,8 @@ class ImpulseGust(WindField):
     """
 
     def __init__(self, amplitude: float, direction, axis, origin, centre: float, width: float,
-                 lateral=None, stations=None, station: int | None = None):
+                 lateral=None, stations=None, station: int | None = None,
+                 convection_velocity=(0.0, 0.0, 0.0)):
         if not (np.isfinite(width) and width > 0):
             raise ValueError(f"pulse half-width must be > 0 m; got {width}")
         if (stations is None) != (station is None) or \
@@ -125,11 +128,12 @@ class ImpulseGust(WindField):
         self.axis = np.asarray(axis, dtype=float)
         self.origin = np.asarray(origin, dtype=float)
         self.centre, self.width = float(centre), float(width)
+        self.convection_velocity = as_vector3(convection_velocity,
+                                              "convection_velocity [m/s]")
 
     def velocity(self, points, t: float = 0.0) -> np.ndarray:
         p = as_points(points)
-        as_time(t)
-        s = (p - self.origin) @ self.axis
+        s = (p - self.origin - self.convection_velocity * as_time(t)) @ self.axis
         mag = self.amplitude * np.maximum(0.0, 1.0 - np.abs(s - self.centre) / self.width)
         if self.stations is not None:
             mag = mag * hat_basis(self.stations, (p - self.origin) @ self.lateral)[:, self.station]
@@ -272,18 +276,8 @@ def impulse_responses(make_sim, n_steps: int, inputs=CONTROL_INPUTS + GUST_INPUT
             paths[k].parent.mkdir(parents=True, exist_ok=True)
             np.save(paths[k], y)
 
-    if workers > 1 and len(left) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-
-        with ProcessPoolExecutor(min(workers, len(left)),
-                                 mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = {pool.submit(_fly_star, jobs[k]): k for k in left}
-            for f in as_completed(futures):
-                keep(futures[f], f.result())
-    else:
-        for k in left:
-            keep(k, _fly_star(jobs[k]))
+    fly_all([(_fly, jobs[k]) for k in left], workers,
+            lambda i, y: keep(left[i], y))
     for k, (name, eps, path) in enumerate(todo):
         flown[name] = (runs[2 * k] - runs[2 * k + 1]) / (2.0 * eps)
         if path is not None:
@@ -310,8 +304,37 @@ def impulse_responses(make_sim, n_steps: int, inputs=CONTROL_INPUTS + GUST_INPUT
                             time.perf_counter() - start, stations, line, line_w)
 
 
-def _fly_star(job) -> np.ndarray:
-    return _fly(*job)
+def fly_all(jobs, workers: int = 1, done=None) -> list:
+    """Run the flights ``jobs`` (``(function, args)`` pairs, ``function(*args)`` returning a
+    response array; module-level functions and picklable arguments when ``workers > 1``),
+    in ``workers`` spawned processes (forked ones would recompile the numba kernels instead
+    of loading their cache). ``done(i, y)`` is called as flight i finishes (e.g. to store
+    it). Returns the responses in the order of ``jobs``."""
+    out = [None] * len(jobs)
+
+    def finish(i, y):
+        out[i] = y
+        if done is not None:
+            done(i, y)
+
+    if workers > 1 and len(jobs) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+
+        with ProcessPoolExecutor(min(workers, len(jobs)),
+                                 mp_context=multiprocessing.get_context("spawn")) as pool:
+            futures = {pool.submit(_call, job): i for i, job in enumerate(jobs)}
+            for f in as_completed(futures):
+                finish(futures[f], f.result())
+    else:
+        for i, job in enumerate(jobs):
+            finish(i, _call(job))
+    return out
+
+
+def _call(job):
+    function, args = job
+    return function(*args)
 
 
 def _fly(make_sim, name, eps, n_steps, axes, origin, lead, width, stations) -> np.ndarray:
