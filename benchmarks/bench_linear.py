@@ -3,6 +3,9 @@
 Run: ``python benchmarks/bench_linear.py`` (default flexible HALE; the first run flies the
 pulse responses, minutes, then the model comes from the disk cache: the build time printed is
 the one recorded when it was built) or ``--small`` (the test aircraft, ~1 minute cold).
+``--from-scratch`` builds the model in an empty cache folder (trim, pulse flights, ERA and
+truncation; ``--workers`` processes, default as ``linearise``) and prints the wall and CPU
+time of each stage (CPU: this process plus its finished workers), then stops.
 Prints a markdown table; one core. Targets: ROM build <= 60 s for the flexible HALE; env
 >= 10,000 agent steps/s at the default control rate (control_dt = dt).
 
@@ -50,12 +53,62 @@ def rate(env, steps, repeat):
     return steps / statistics.median(walls), steps / statistics.median(cpus)
 
 
+def _cpu() -> float:
+    """CPU seconds of this process and of its finished (joined) child processes."""
+    import resource
+
+    own, kids = (resource.getrusage(w) for w in (resource.RUSAGE_SELF,
+                                                 resource.RUSAGE_CHILDREN))
+    return own.ru_utime + own.ru_stime + kids.ru_utime + kids.ru_stime
+
+
+def from_scratch(model, kw, lin_opts, workers):
+    """Build the linear model in an empty cache folder; print the stages' wall and CPU."""
+    import tempfile
+
+    from gustenv.envs.cache import get_model, get_trim
+    from gustenv.linear import linearise
+    from gustenv.linear.build import _make_sim  # noqa: F401  (imports the solver first)
+
+    load0 = Path("/proc/loadavg").read_text().split()[0]
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        w0, c0 = time.perf_counter(), _cpu()
+        get_trim(get_model(model), airspeed=10.0, rho=1.225, gravity=9.81, dt=0.025,
+                 wake_panels=kw.get("wake_panels", 20), disk=folder)
+        w1, c1 = time.perf_counter(), _cpu()
+        rows.append(("trim (cold)", f"{w1 - w0:.1f} s", f"{c1 - c0:.1f} CPU-s"))
+        stages = {}
+
+        def progress(msg):
+            stages["flights"] = (time.perf_counter(), _cpu(), msg)
+
+        lin = linearise(model, cache_dir=folder, workers=workers, progress=progress, **kw,
+                        **lin_opts)
+        w2, c2 = time.perf_counter(), _cpu()
+    wf, cf, msg = stages.get("flights", (w1, c1, "(pulses found)"))
+    rows.append(("pulse flights", f"{wf - w1:.1f} s", f"{cf - c1:.1f} CPU-s (workers counted "
+                 f"once they finish): {msg}"))
+    rows.append(("ERA + truncation + kinematics", f"{w2 - wf:.1f} s",
+                 f"{c2 - cf:.1f} CPU-s; {lin.info['aero_order']} balanced + 4 states (full "
+                 f"ERA model {lin.info['full_order']})"))
+    rows.append(("**ROM build (pulses + ERA)**", f"**{w2 - w1:.1f} s**",
+                 f"{c2 - c1:.1f} CPU-s; target <= 60 s"))
+    load1 = Path("/proc/loadavg").read_text().split()[0]
+    print(f"Machine: {machine()}; load average {load0} at start, {load1} at end; workers "
+          f"{workers if workers is not None else 'default'}")
+    print(table(rows, ("stage", "wall", "CPU and notes")))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--small", action="store_true", help="the small test aircraft")
     p.add_argument("--steps", type=int, default=20000)
     p.add_argument("--repeat", type=int, default=5)
-    p.add_argument("--workers", type=int, default=1, help="processes for a cold build")
+    p.add_argument("--workers", type=int, default=None,
+                   help="processes for a cold build (default: linearise's)")
+    p.add_argument("--from-scratch", action="store_true",
+                   help="time a build in an empty cache folder and stop")
     p.add_argument("--quick", action="store_true",
                    help="without the Kaimal source (its box is generated on first use)")
     p.add_argument("--vertical-only", action="store_true",
@@ -75,6 +128,8 @@ def main():
         model, kw, lin_opts = "flexible", {}, {}
     if args.vertical_only:
         lin_opts = {**lin_opts, "inputs": SMALL_LINEAR["inputs"]}
+    if args.from_scratch:
+        return from_scratch(model, kw, lin_opts, args.workers)
     t0 = time.perf_counter()
     lin = linearise(model, workers=args.workers, **kw, **lin_opts)
     load = time.perf_counter() - t0

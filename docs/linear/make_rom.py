@@ -9,7 +9,6 @@ flown, kept in the disk cache). Writes ``docs/linear/hale_flexible_rom.npz`` and
 from __future__ import annotations
 
 import argparse
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -17,34 +16,47 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 
 
-def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--workers", type=int, default=2)
-    p.add_argument("--vertical-only", action="store_true",
-                   help="controls and the vertical gust only (4 of the 6 inputs)")
-    args = p.parse_args()
-    from gustenv.linear import INPUTS, linearise
-
-    inputs = ("elevator", "aileron_left", "aileron_right", "gust_up") \
-        if args.vertical_only else INPUTS
-    lin = linearise("flexible", workers=args.workers, progress=print, inputs=inputs)
-    lin.save(HERE / "hale_flexible_rom.npz")
+def write_modes(lin) -> str:
+    """Write ``modes.md`` (the modes below 5 Hz) of the model ``lin``; returns its text."""
     info = lin.info
     lines = ["# Modes of the linear flexible-HALE model", "",
              f"Made by `python docs/linear/make_rom.py` (model key `{info['key'][:16]}`): "
              f"inputs {', '.join(lin.inputs)}; {info['aero_order']} balanced states (full ERA model {info['full_order']}) "
              f"+ 4 kinematic integrators, Hankel bound {info['error_bound']:.3g} "
-             f"(scaled), built in {info['build_time']:.0f} s.", "",
-             "| mode | frequency [Hz] | damping ratio | period [s] | time constant [s] |",
-             "|---|---|---|---|---|"]
+             f"(scaled), built in {info['build_time']:.0f} s. Names: `LinearModel.eigen`'s "
+             f"rule (flight-mode names below 2 Hz, each kept by its largest-weight mode); "
+             f"weight: the mode's H2 share.", "",
+             "| mode | frequency [Hz] | damping ratio | period [s] | time constant [s] | weight |",
+             "|---|---|---|---|---|---|"]
     for m in lin.eigen():
         if m.frequency > 5.0:
             continue
         lines.append(f"| {m.name} | {m.frequency:.4f} | {m.damping:.4f} | {m.period:.3g} | "
-                     f"{m.time_constant:.3g} |")
-    (HERE / "modes.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
-    sig = info["hankel_singular_values"]
+                     f"{m.time_constant:.3g} | {m.weight:.3g} |")
+    text = "\n".join(lines) + "\n"
+    (HERE / "modes.md").write_text(text)
+    return text
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--vertical-only", action="store_true",
+                   help="controls and the vertical gust only (4 of the 6 inputs)")
+    p.add_argument("--modes-only", action="store_true",
+                   help="rewrite modes.md from the committed model, build nothing")
+    args = p.parse_args()
+    from gustenv.linear import INPUTS, LinearModel, linearise
+
+    if args.modes_only:
+        print(write_modes(LinearModel.load(HERE / "hale_flexible_rom.npz")))
+        return
+    inputs = ("elevator", "aileron_left", "aileron_right", "gust_up") \
+        if args.vertical_only else INPUTS
+    lin = linearise("flexible", workers=args.workers, progress=print, inputs=inputs)
+    lin.save(HERE / "hale_flexible_rom.npz")
+    print(write_modes(lin))
+    sig = lin.info["hankel_singular_values"]
     print("Hankel singular values (first 12):", np.array2string(sig[:12], precision=3))
 
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import logging
+import os
 import time
 from pathlib import Path
 
@@ -109,7 +110,8 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
               inputs=INPUTS, amplitudes: dict | None = None,
               fsi_tol: float = DEFAULT_FSI_TOL, trim_result=None, trim_tol: float = TRIM_TOL,
               check_stable: bool = True, cache_dir=None, progress=None,
-              workers: int = 1, gust_stations: int = GUST_STATIONS) -> LinearModel:
+              workers: int | None = None,
+              gust_stations: int = GUST_STATIONS) -> LinearModel:
     """The linear aeroelastic flight model of ``model`` about its level-flight trim.
 
     Parameters
@@ -146,9 +148,13 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
         pulse responses under ``<cache_dir>/linear/pulses/`` (an interrupted build resumes).
     progress : callable(str), optional
         Called with a message when the pulse flights are done.
-    workers : int
+    workers : int, optional
         Processes flying the pulse flights in parallel (for all inputs 10 flights, plus 4 per
-        extra pair of spanwise stations).
+        extra pair of spanwise stations). Default: 2 where ``model`` is a preset name and no
+        ``trim_result`` is given (the workers then build the model and read the trim from
+        the disk cache themselves) and two or more cores are available to this process,
+        else 1 (a model passed to workers arrives read-only and makes numba recompile its
+        kernels in each).
     gust_stations : int
         Spanwise gust stations: 1 (the gust at one lead point on the centreline) or an odd
         number >= 3 (:mod:`gustenv.linear.spanwise`).
@@ -202,7 +208,10 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
         except (OSError, ValueError, KeyError) as err:
             log.warning("ignoring unreadable linear model %s (%s)", path, err)
     start = time.perf_counter()
-    if workers > 1 and isinstance(model, str) and trim_result is None:
+    by_name = isinstance(model, str) and trim_result is None
+    if workers is None:
+        workers = 2 if by_name and len(os.sched_getaffinity(0)) >= 2 else 1
+    if workers > 1 and by_name:
         make_sim = functools.partial(_make_sim, model, (airspeed, rho, gravity, cache_dir),
                                      dt, wake_panels, fsi_tol)
     else:

@@ -10,6 +10,7 @@ and marginally stable by nature (eigenvalue 1).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from dataclasses import dataclass, field
@@ -47,6 +48,11 @@ class Mode:
         -1 / Re(s) [s] (negative: growth).
     participation : dict
         Output name -> share of the mode's scaled output magnitude.
+    weight : float
+        The mode's share of the model's response: the H2 norm of its term
+        ``R / (z - lambda)`` (residue ``R = (C v)(w^T B)``, v and w^T its right and left
+        eigenvectors; inputs scaled by their identification pulse amplitudes, outputs by
+        their steady RMS), ``||R||_F / sqrt(1 - |lambda|^2)`` (its pair counted twice).
     """
 
     name: str
@@ -57,6 +63,7 @@ class Mode:
     period: float
     time_constant: float
     participation: dict = field(repr=False)
+    weight: float = 0.0
 
 
 def augment_kinematics(A, B, C, outputs: tuple, dt: float, heading_speed: float = 0.0):
@@ -311,8 +318,17 @@ class LinearModel:
         lateral speed) pick the group (see ``_mode_name``). Symmetric vs antisymmetric: the
         nearer of ``y`` to its mirror image ``+M y`` or ``-M y``
         (:func:`~gustenv.linear.identification.mirror_matrix`: right and left swapped,
-        lateral quantities negated)."""
-        from gustenv.linear.identification import mirror_matrix
+        lateral quantities negated).
+
+        Flight-mode names (``"phugoid"``, ``"short period"``, ``"dutch roll"``,
+        ``"spiral"``, ``"roll subsidence"``) are given below :data:`FLIGHT_BAND_HZ` only
+        (above it the participation rule's flight groups are aeroelastic modes of the
+        wings, named ``"aeroelastic"``), and to one mode each: the one with the largest
+        :attr:`Mode.weight` (its share of the model's H2 norm) keeps the name, the others
+        are ``"longitudinal (secondary)"`` or ``"lateral (secondary)"`` (ERA fits several
+        weak, often heavily damped low-frequency modes beside the physical one,
+        docs/linear/README.md)."""
+        from gustenv.linear.identification import DEFAULT_AMPLITUDES, mirror_matrix
 
         na = int(self.info.get("aero_order", self.order))
         z, V = np.linalg.eig(self.A[:na, :na])
@@ -320,6 +336,8 @@ class LinearModel:
         scale = self.output_scale()
         M = mirror_matrix(self.outputs)
         kinematic = np.array([k in dict(KINEMATIC) for k in self.outputs])
+        amp = np.array([DEFAULT_AMPLITUDES[parse_channel(k)[0]] for k in self.inputs])
+        WB = np.linalg.solve(V, self.B[:na] * amp[None, :])          # w_i^T B, scaled
         modes = []
         for i in np.flatnonzero(z.imag >= -1e-12):
             s = np.log(complex(z[i])) / self.dt
@@ -328,11 +346,15 @@ class LinearModel:
             share = np.abs(ys) / max(np.abs(ys).sum(), 1e-300)
             part = {k: float(v) for k, v in zip(self.outputs, share)}
             symmetric = np.linalg.norm(ys - M @ ys) <= np.linalg.norm(ys + M @ ys)
+            pair = 1.0 if abs(z[i].imag) <= 1e-12 else 2.0
+            weight = pair * np.linalg.norm(ys) * np.linalg.norm(WB[i]) / \
+                math.sqrt(max(1.0 - abs(z[i]) ** 2, 1e-300))
             modes.append(Mode(_mode_name(part, s, symmetric), complex(z[i]), wn / (2 * np.pi),
                               abs(s.imag) / (2 * np.pi), -s.real / wn if wn > 0 else 0.0,
                               2 * np.pi / abs(s.imag) if abs(s.imag) > 1e-12 else math.inf,
-                              -1.0 / s.real if s.real != 0 else math.inf, part))
-        return sorted(modes, key=lambda m: m.frequency)
+                              -1.0 / s.real if s.real != 0 else math.inf, part,
+                              float(weight)))
+        return sorted(_unique_flight_names(modes), key=lambda m: m.frequency)
 
     def poles(self) -> np.ndarray:
         """Continuous-time equivalents ``log(z) / dt`` of all eigenvalues [1/s]."""
@@ -357,6 +379,33 @@ class LinearModel:
             return cls(f["A"], f["B"], f["C"], f["D"], float(f["dt"]),
                        tuple(str(s) for s in f["inputs"]), tuple(str(s) for s in f["outputs"]),
                        info)
+
+
+#: Flight-mode names given to one mode each (:meth:`LinearModel.eigen`) -> the name of the
+#: others.
+FLIGHT_MODES = {"phugoid": "longitudinal (secondary)", "short period":
+                "longitudinal (secondary)", "dutch roll": "lateral (secondary)",
+                "spiral": "lateral (secondary)", "roll subsidence": "lateral (secondary)"}
+
+
+#: Natural frequency [Hz] below which flight-mode names are given. On the flexible HALE's
+#: model the participation rule alone calls ~80 modes of 4-20 Hz "dutch roll" or "short
+#: period" (their outputs are the body rates and angles the vibrating wings move); its
+#: phugoid, spiral and short period are below 1 Hz.
+FLIGHT_BAND_HZ = 2.0
+
+
+def _unique_flight_names(modes: list) -> list:
+    """``modes`` with the :data:`FLIGHT_MODES` names limited to :data:`FLIGHT_BAND_HZ` and
+    each kept by its largest-weight mode only."""
+    modes = [dataclasses.replace(m, name="aeroelastic") if m.name in FLIGHT_MODES and
+             m.frequency >= FLIGHT_BAND_HZ else m for m in modes]
+    keep = {}
+    for m in modes:
+        if m.name in FLIGHT_MODES and (m.name not in keep or m.weight > keep[m.name].weight):
+            keep[m.name] = m
+    return [m if m.name not in FLIGHT_MODES or keep[m.name] is m else
+            dataclasses.replace(m, name=FLIGHT_MODES[m.name]) for m in modes]
 
 
 def _mode_name(part: dict, s: complex, symmetric: bool) -> str:

@@ -154,25 +154,38 @@ def era(Y: np.ndarray, *, order: int | None = None, rtol: float = 1e-3,
     if not isinstance(order, (int, np.integer)) or not 1 <= order <= rank:
         raise ModelOrderError(order, rank)
 
+    # the order-n realisation's A is the leading n x n block of the largest one's: one
+    # projection of H1 serves every order tried
+    n0 = int(order)
+    half0 = np.sqrt(sig[:n0])
+    A0 = (U[:, :n0].T @ H1 @ Vt[:n0].T) / half0[:, None] / half0[None, :]
+
     def realise(n):
-        half = np.sqrt(sig[:n])
-        A = (U[:, :n].T @ H1 @ Vt[:n].T) / half[:, None] / half[None, :]
+        half = half0[:n]
         B = (half[:, None] * Vt[:n, :m]) / su[None, :]
         C = sy[:, None] * (U[:p, :n] * half[None, :])
-        return A, B, C
+        return A0[:n, :n].copy(), B, C
 
-    n = int(order)
-    A, B, C = realise(n)
+    n = n0
     if check_stable and automatic:
-        # the largest order within the bound whose realisation is stable: the spurious modes
-        # ERA fits to noise and to truncated slow responses come with the small sigma_i
-        # (lowered by 5 % at a time: each try is an n x n eigenvalue problem)
-        while n > 1 and np.abs(np.linalg.eigvals(A)).max() > 1.0 + stability_tol:
-            n = max(1, min(n - 1, int(0.95 * n)))
-            A, B, C = realise(n)
+        n = _largest_stable_order(A0, n0, stability_tol)
+    A, B, C = realise(n)
     if check_stable:
         globals()["check_stable"](A, stability_tol, dt)
     return Realisation(A, B, C, sig, float(2.0 * sig[n:].sum()))
+
+
+def _largest_stable_order(A0: np.ndarray, n0: int, tol: float) -> int:
+    """The first stable leading block of ``A0`` among the orders ``n0``, ``0.95 n0``,
+    ``0.95^2 n0`` ... (each at least one less than the last, down to 1): the spurious
+    modes ERA fits to noise and to truncated slow responses come with the small singular
+    values. Each try is an n x n eigenvalue problem. (Stability is not monotone in the order
+    near the boundary — flexible HALE: stable at 608 and 577, unstable at 548 — so the
+    sequence is scanned from the top, not bisected.)"""
+    n = n0
+    while n > 1 and np.abs(np.linalg.eigvals(A0[:n, :n].copy())).max() > 1.0 + tol:
+        n = max(1, min(n - 1, int(0.95 * n)))
+    return n
 
 
 def check_stable(A: np.ndarray, tol: float = 1e-9, dt: float = 1.0) -> None:

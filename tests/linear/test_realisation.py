@@ -204,3 +204,32 @@ def test_mode_names_follow_the_documented_rule():
     by_freq = sorted(lin.eigen(), key=lambda m: m.frequency)
     assert [m.name for m in by_freq] == ["phugoid", "symmetric wing bending",
                                         "antisymmetric wing torsion"]
+
+
+def test_flight_mode_names_are_unique_and_low_frequency():
+    """The documented naming rule of ``LinearModel.eigen``: of two phugoid-like pairs (both
+    moving only airspeed and forward speed) the one with the larger H2 weight — here ten
+    times the input gain, the same damping — keeps "phugoid", the other is
+    "longitudinal (secondary)"; a third such pair at 3 Hz (above FLIGHT_BAND_HZ = 2 Hz) is
+    "aeroelastic". The weight is exact for a 2 x 2 block: ||R||_F / sqrt(1 - |z|^2) per
+    eigenvalue, twice for the pair."""
+    from gustenv.linear.channels import OUTPUTS
+
+    def rot(r, th):
+        return r * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+
+    A = np.zeros((6, 6))
+    A[:2, :2], A[2:4, 2:4] = rot(0.999, 0.01), rot(0.999, 0.012)
+    A[4:, 4:] = rot(0.99, 2 * np.pi * 3.0 * DT)
+    B = np.ones((6, 1))
+    B[2:4] = 10.0
+    C = np.zeros((len(OUTPUTS), 6))
+    i = {k: j for j, k in enumerate(OUTPUTS)}
+    for col in (0, 2, 4):
+        C[i["airspeed"], col] = C[i["forward_speed"], col] = 1.0
+    A2, B2, C2, names = augment_kinematics(A, B, C, OUTPUTS, DT)
+    lin = LinearModel(A2, B2, C2, np.zeros((len(names), 1)), DT, ("elevator",), names,
+                      {"aero_order": 6, "airspeed": 10.0, "lead_distance": 0.0})
+    by_freq = sorted(lin.eigen(), key=lambda m: m.frequency)
+    assert [m.name for m in by_freq] == ["longitudinal (secondary)", "phugoid", "aeroelastic"]
+    assert by_freq[1].weight == pytest.approx(10.0 * by_freq[0].weight, rel=0.05)
