@@ -121,7 +121,9 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
     airspeed, dt, rho, gravity, wake_panels
         Flight condition and discretisation [m/s, s, kg/m^3, m/s^2, rows] (as the env's).
     duration : float
-        Length of every pulse response [s]; it bounds the slowest dynamics identified.
+        Length of every pulse response [s]; it bounds the slowest dynamics identified
+        (flexible HALE: 24 s keeps the symmetric responses within 0.2 % of the 30 s model's
+        but not the antisymmetric ones, docs/linear/README.md "ROM build time").
     order : int, optional
         Balanced states kept; default the smallest meeting ``rtol``.
     rtol : float
@@ -226,7 +228,7 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
     peak = np.abs(Y * scale[None, None, :]).max(axis=(0, 2))
     out_scale = np.where(peak > 0, peak, 1.0)
     full = era(Y, rtol=ERA_RTOL, input_scale=scale, output_scale=out_scale,
-               check_stable=True, dt=dt)
+               check_stable=True, dt=dt, threads=max(1, workers))
     if order is not None and isinstance(order, (int, np.integer)) and \
             order > full.A.shape[0]:
         raise ModelOrderError(order, full.A.shape[0])

@@ -84,7 +84,7 @@ def lag_set(last: int, dense: int, count: int) -> np.ndarray:
 def era(Y: np.ndarray, *, order: int | None = None, rtol: float = 1e-3,
         input_scale=None, output_scale=None, row_lags=None, col_lags=None,
         stability_tol: float = 1e-9, check_stable: bool = True,
-        dt: float = 1.0) -> Realisation:
+        dt: float = 1.0, threads: int = 1) -> Realisation:
     """Balanced realisation of Markov parameters ``Y`` (n_steps + 1, p, m) (``Y[0]`` is the
     feed-through, not used).
 
@@ -108,6 +108,8 @@ def era(Y: np.ndarray, *, order: int | None = None, rtol: float = 1e-3,
         Raise :class:`~gustenv.errors.UnstableModelError` for an unstable realisation.
     dt : float
         Time step [s] (for the growth rate the error reports).
+    threads : int
+        Threads for the stable-order search (the eigenvalue problems of the orders tried).
 
     Raises
     ------
@@ -168,24 +170,39 @@ def era(Y: np.ndarray, *, order: int | None = None, rtol: float = 1e-3,
 
     n = n0
     if check_stable and automatic:
-        n = _largest_stable_order(A0, n0, stability_tol)
+        n = _largest_stable_order(A0, n0, stability_tol, threads)
     A, B, C = realise(n)
     if check_stable:
         globals()["check_stable"](A, stability_tol, dt)
     return Realisation(A, B, C, sig, float(2.0 * sig[n:].sum()))
 
 
-def _largest_stable_order(A0: np.ndarray, n0: int, tol: float) -> int:
+def _largest_stable_order(A0: np.ndarray, n0: int, tol: float, threads: int = 1) -> int:
     """The first stable leading block of ``A0`` among the orders ``n0``, ``0.95 n0``,
-    ``0.95^2 n0`` ... (each at least one less than the last, down to 1): the spurious
+    ``0.95^2 n0`` ... (each at least one less than the last; 1 if none is): the spurious
     modes ERA fits to noise and to truncated slow responses come with the small singular
-    values. Each try is an n x n eigenvalue problem. (Stability is not monotone in the order
-    near the boundary — flexible HALE: stable at 608 and 577, unstable at 548 — so the
-    sequence is scanned from the top, not bisected.)"""
-    n = n0
-    while n > 1 and np.abs(np.linalg.eigvals(A0[:n, :n].copy())).max() > 1.0 + tol:
-        n = max(1, min(n - 1, int(0.95 * n)))
-    return n
+    values. Each try is an n x n eigenvalue problem; ``threads`` of them run at a time (LAPACK
+    releases the GIL), the answer the same. (Stability is not monotone in the order near the
+    boundary — flexible HALE: stable at 608 and 577, unstable at 548 — so the sequence is
+    scanned from the top, not bisected.)"""
+    seq = [n0]
+    while seq[-1] > 1:
+        seq.append(max(1, min(seq[-1] - 1, int(0.95 * seq[-1]))))
+
+    def stable(n):
+        return np.abs(np.linalg.eigvals(A0[:n, :n].copy())).max() <= 1.0 + tol
+
+    if threads <= 1:
+        return next(n for n in seq if n == 1 or stable(n))
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(threads) as pool:
+        for k in range(0, len(seq), threads):
+            batch = seq[k:k + threads]
+            for n, ok in zip(batch, pool.map(stable, batch)):
+                if ok or n == 1:
+                    return n
+    return 1
 
 
 def check_stable(A: np.ndarray, tol: float = 1e-9, dt: float = 1.0) -> None:

@@ -233,3 +233,17 @@ def test_flight_mode_names_are_unique_and_low_frequency():
     by_freq = sorted(lin.eigen(), key=lambda m: m.frequency)
     assert [m.name for m in by_freq] == ["longitudinal (secondary)", "phugoid", "aeroelastic"]
     assert by_freq[1].weight == pytest.approx(10.0 * by_freq[0].weight, rel=0.05)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_stable_order_search_is_the_first_stable_leading_block(threads):
+    """The stable-order search of ``era`` (exact by construction): for a diagonal A0 whose
+    entries 14 and 17 (0-based) lie outside the unit circle, the leading blocks of order
+    > 14 are unstable and 14 is the first stable order of the sequence 20, 19, ..., whatever
+    the number of threads."""
+    from gustenv.linear.realisation import _largest_stable_order
+
+    d = np.full(20, 0.5)
+    d[14], d[17] = 1.1, 1.2
+    assert _largest_stable_order(np.diag(d), 20, 1e-9, threads) == 14
+    assert _largest_stable_order(np.diag(np.full(20, 0.5)), 20, 1e-9, threads) == 20
