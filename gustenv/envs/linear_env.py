@@ -36,6 +36,7 @@ import gymnasium as gym
 import numpy as np
 
 from gustenv.envs import _linear_kernels as K
+from gustenv.envs.cache import get_model
 from gustenv.envs.hale_env import HALEEnv
 from gustenv.errors import FieldBoundsError
 from gustenv.linear import linearise, modal_form
@@ -73,8 +74,14 @@ class LinearHALEEnv(HALEEnv):
         super().__init__(*args, fidelity="nonlinear", **kwargs)
         self.fidelity = "linear"
         opts = dict(linear_options or {})
-        self.linear = linearise(self.model, airspeed=self.airspeed, dt=self.dt,
-                                wake_panels=self.wake_panels, trim_result=self.trim,
+        # a preset aircraft goes to linearise by name (the same model and trim, so the same
+        # cache key): a cold build then flies its pulse flights in linearise's default two
+        # processes, which build the model and read the trim themselves
+        preset = args[2] if len(args) > 2 else kwargs.get("aircraft", "flexible")
+        by_name = isinstance(preset, str) and get_model(preset) is self.model
+        self.linear = linearise(preset if by_name else self.model, airspeed=self.airspeed,
+                                dt=self.dt, wake_panels=self.wake_panels,
+                                trim_result=None if by_name else self.trim,
                                 cache_dir=self.cache_dir, **opts)
         lin = self.linear
         missing = [c for c in self.channels if c not in lin.input_index]
