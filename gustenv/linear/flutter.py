@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from gustenv.linear.channels import flight_axes
-from gustenv.linear.identification import ImpulseGust, fly_all
+from gustenv.linear.identification import ImpulseGust, fly_all, gust_lead_distance
 from gustenv.linear.realisation import era
 
 __all__ = ["CLAMPED_OUTPUTS", "FLUTTER_RTOL", "WingModel", "FlutterResult",
@@ -85,11 +85,8 @@ def _fly_clamped(aircraft, airspeed, dt, rho, wake_panels, fsi_tol, eps, n_steps
     probe = clamped_simulation(aircraft, airspeed, **settings)
     axes = flight_axes(_HEADING)
     origin = probe.state.pos[probe.model.reference_node].copy()
-    lat = probe._lattice(probe.state, probe.controls, {})
-    ahead = (np.concatenate([s.vertices.reshape(-1, 3) for s in lat.surfaces]) - origin) @ axes[0]
-    width = airspeed * dt
-    pulse = ImpulseGust(eps, axes[2], axes[0], origin, float(ahead.max()) + width, width,
-                        convection_velocity=-airspeed * axes[0])
+    pulse = ImpulseGust(eps, axes[2], axes[0], origin, gust_lead_distance(probe, airspeed),
+                        airspeed * dt, convection_velocity=-airspeed * axes[0])
     sim = clamped_simulation(aircraft, airspeed, gust=pulse, **settings)
     y = np.empty((n_steps + 1, len(CLAMPED_OUTPUTS)))
     y[0] = clamped_outputs(sim)

@@ -163,13 +163,15 @@ def _lattice_vertices(sim) -> np.ndarray:
     return np.concatenate([s.vertices.reshape(-1, 3) for s in lat.surfaces])
 
 
-def gust_lead_distance(sim) -> float:
-    """Distance [m] along the flight path from the reference point to the gust lead point:
-    the foremost lattice vertex plus one step of flight ``U dt``."""
+def gust_lead_distance(sim, airspeed: float | None = None) -> float:
+    """Distance [m] along the flight path (the nose's heading) from the reference point to
+    the gust lead point: the foremost lattice vertex plus one step of flight ``U dt``, U the
+    trim airspeed or ``airspeed`` [m/s] (a clamped wing's free stream)."""
     axes = flight_axes(sim.heading0)
     ref = sim.state.pos[sim.model.reference_node]
     ahead = (_lattice_vertices(sim) - ref) @ axes[0]
-    return float(ahead.max() + sim.trim_result.airspeed * sim.dt)
+    speed = sim.trim_result.airspeed if airspeed is None else airspeed
+    return float(ahead.max() + speed * sim.dt)
 
 
 def gust_line(sim, count: int = 1):
