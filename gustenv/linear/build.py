@@ -29,7 +29,7 @@ from gustenv.linear.model import LinearModel, augment_kinematics, lateral_drift
 from gustenv.linear.realisation import balanced_truncation, era
 from gustenv.linear.spanwise import expand_inputs, parse_channel
 
-__all__ = ["linearise", "linear_key", "DEFAULT_FSI_TOL", "TRIM_TOL", "GUST_STATIONS"]
+__all__ = ["linearise", "linear_key", "MODEL_SOURCES", "DEFAULT_FSI_TOL", "TRIM_TOL", "GUST_STATIONS"]
 
 log = logging.getLogger(__name__)
 
@@ -56,16 +56,22 @@ GUST_STATIONS = 5
 #: Largest trim residual (force [N] / moment [N m]) accepted as a trim.
 TRIM_TOL = 1e-3
 
+#: The modules of this package that a flight model is built from (its cache key digests their
+#: source): controllers and analyses designed on a model (``control.py``, ``flutter.py``,
+#: ``structural.py``) are not among them, so editing them keeps the cached models.
+MODEL_SOURCES = ("_kernels.py", "build.py", "channels.py", "identification.py", "model.py",
+                 "realisation.py", "spanwise.py")
+
 _DIGESTS: dict = {}
 
 
 def _digest(names) -> bytes:
-    """SHA-256 of the named modules of this package (all of them for ``None``)."""
-    key = None if names is None else tuple(names)
+    """SHA-256 of the named modules of this package."""
+    key = tuple(names)
     if key not in _DIGESTS:
         h = hashlib.sha256()
         folder = Path(__file__).resolve().parent
-        files = sorted(folder.glob("*.py")) if names is None else [folder / n for n in names]
+        files = [folder / n for n in names]
         for f in files:
             h.update(f.name.encode())
             h.update(f.read_bytes())
@@ -73,10 +79,10 @@ def _digest(names) -> bytes:
     return _DIGESTS[key]
 
 
-def linear_key(trim_key: str, settings: dict, modules=None) -> str:
+def linear_key(trim_key: str, settings: dict, modules=MODEL_SOURCES) -> str:
     """SHA-256 of everything a linear model depends on: the trim's key (aircraft data, flight
     condition, dt, wake panels, solver sources), the identification and reduction settings and
-    the source of this package's ``modules`` (default all; the stored pulse responses depend
+    the source of this package's ``modules`` (default :data:`MODEL_SOURCES`; the stored pulse responses depend
     on ``channels.py`` and :data:`~gustenv.linear.identification.PULSE_VERSION` only)."""
     h = hashlib.sha256(trim_key.encode())
     h.update(repr(sorted(settings.items())).encode())

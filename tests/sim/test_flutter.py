@@ -32,8 +32,10 @@ def tip_twist_response(U, duration=1.6, elements=8, m=8, wake_rows=80):
 def test_patil_wing_flutter_speed():
     """docs/verification.md item 17: strip theory gives U_F = 32.21 m/s, omega_F = 22.61 rad/s; a 3D
     UVLM sits 0 to +10 % above. The flutter mode (band 2-8 Hz) must decay at 32.2 m/s and grow
-    at 36 m/s (measured with M = 8, 16 spanwise panels, 80 wake rows: U_F ~ 35.0 m/s, +8.7 %),
-    oscillating within 10 % of omega_F (measured 20.9 rad/s at 36 m/s from zero crossings)."""
+    at 36 m/s, oscillating within 10 % of omega_F (measured 20.9 rad/s at 36 m/s from zero
+    crossings). The 1.6 s records bracket but do not locate U_F: fits over 4 s records at FSI
+    1e-6 put this discretisation's crossing (M = 8, 16 spanwise panels, 80 wake rows) at
+    32.05 m/s (item 43), where 32.2 m/s is within the fits' spread of neutral."""
     t, x = tip_twist_response(32.2)
     s_lo, w_lo = growth_rate(t, x, (2.0, 8.0), t_start=0.4)
     t, x = tip_twist_response(36.0)
