@@ -10,6 +10,8 @@ Sits on :mod:`gustenv.envs`.
 from gustenv.benchmark.cli import add_benchmark_command
 from gustenv.benchmark.history import HistoryBuffer, ObservationHistory, history_index
 from gustenv.benchmark.leaderboard import fly_episode, run_benchmark
+from gustenv.benchmark.les_wind import (check_les_coverage, find_les_field, les_entries,
+                                        les_env_options)
 from gustenv.benchmark.metrics import (METRICS, EpisodeHistory, change_pct, episode_metrics,
                                        summarise)
 from gustenv.benchmark.policies import (BASELINES, LQGBaseline, PolicyController,
@@ -21,4 +23,5 @@ __all__ = ["Task", "TASKS", "SPLITS", "get_task", "tuned_gains", "BASELINES", "S
            "ResidualAction", "PolicyController", "LQGBaseline", "make_baseline",
            "resolve_controller", "ObservationHistory", "HistoryBuffer", "history_index",
            "run_benchmark", "fly_episode", "add_benchmark_command", "METRICS", "EpisodeHistory",
-           "episode_metrics", "summarise", "change_pct"]
+           "episode_metrics", "summarise", "change_pct", "find_les_field", "check_les_coverage",
+           "les_entries", "les_env_options"]

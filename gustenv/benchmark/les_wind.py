@@ -15,8 +15,8 @@ and crosses ``AIRSPEED * duration`` metres of air (300 m in 30 s), so the x peri
 ``n = floor(Lx / 300 m)`` disjoint stretches of air (frozen-air picture, x - U t); lanes
 spaced evenly across the y period take one tile per stretch. The train seeds get stretches of
 their own and the validation and test seeds the others, so a test episode never crosses air a
-train episode crosses, however far it drifts sideways (open loop drifts 17-100 m in 30 s of
-LES flight); validation and test seeds share stretches and are apart laterally only. For the
+train episode crosses, however far it drifts sideways (open loop drifts 47-155 m across the air
+in 30 s of LES flight); validation and test seeds share stretches and are apart laterally only. For the
 laptop LES field (1000 m x 500 m) and the 46 seeds: 3 stretches of 333 m, train in stretches 0
 and 1 of 16 lanes 31.25 m apart (the span is 32 m), test then validation in stretch 2 of lanes
 0-9 and 10-13. The LES air also evolves in time, which the frozen picture leaves out.
