@@ -15,6 +15,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import logging
+import os
 import time
 from pathlib import Path
 
@@ -28,7 +29,7 @@ from gustenv.linear.model import LinearModel, augment_kinematics, lateral_drift
 from gustenv.linear.realisation import balanced_truncation, era
 from gustenv.linear.spanwise import expand_inputs, parse_channel
 
-__all__ = ["linearise", "linear_key", "DEFAULT_FSI_TOL", "TRIM_TOL", "GUST_STATIONS"]
+__all__ = ["linearise", "linear_key", "MODEL_SOURCES", "DEFAULT_FSI_TOL", "TRIM_TOL", "GUST_STATIONS"]
 
 log = logging.getLogger(__name__)
 
@@ -55,16 +56,22 @@ GUST_STATIONS = 5
 #: Largest trim residual (force [N] / moment [N m]) accepted as a trim.
 TRIM_TOL = 1e-3
 
+#: The modules of this package that a flight model is built from (its cache key digests their
+#: source): controllers and analyses designed on a model (``control.py``, ``flutter.py``,
+#: ``structural.py``) are not among them, so editing them keeps the cached models.
+MODEL_SOURCES = ("_kernels.py", "build.py", "channels.py", "identification.py", "model.py",
+                 "realisation.py", "spanwise.py")
+
 _DIGESTS: dict = {}
 
 
 def _digest(names) -> bytes:
-    """SHA-256 of the named modules of this package (all of them for ``None``)."""
-    key = None if names is None else tuple(names)
+    """SHA-256 of the named modules of this package."""
+    key = tuple(names)
     if key not in _DIGESTS:
         h = hashlib.sha256()
         folder = Path(__file__).resolve().parent
-        files = sorted(folder.glob("*.py")) if names is None else [folder / n for n in names]
+        files = [folder / n for n in names]
         for f in files:
             h.update(f.name.encode())
             h.update(f.read_bytes())
@@ -72,10 +79,10 @@ def _digest(names) -> bytes:
     return _DIGESTS[key]
 
 
-def linear_key(trim_key: str, settings: dict, modules=None) -> str:
+def linear_key(trim_key: str, settings: dict, modules=MODEL_SOURCES) -> str:
     """SHA-256 of everything a linear model depends on: the trim's key (aircraft data, flight
     condition, dt, wake panels, solver sources), the identification and reduction settings and
-    the source of this package's ``modules`` (default all; the stored pulse responses depend
+    the source of this package's ``modules`` (default :data:`MODEL_SOURCES`; the stored pulse responses depend
     on ``channels.py`` and :data:`~gustenv.linear.identification.PULSE_VERSION` only)."""
     h = hashlib.sha256(trim_key.encode())
     h.update(repr(sorted(settings.items())).encode())
@@ -109,7 +116,8 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
               inputs=INPUTS, amplitudes: dict | None = None,
               fsi_tol: float = DEFAULT_FSI_TOL, trim_result=None, trim_tol: float = TRIM_TOL,
               check_stable: bool = True, cache_dir=None, progress=None,
-              workers: int = 1, gust_stations: int = GUST_STATIONS) -> LinearModel:
+              workers: int | None = None,
+              gust_stations: int = GUST_STATIONS) -> LinearModel:
     """The linear aeroelastic flight model of ``model`` about its level-flight trim.
 
     Parameters
@@ -119,7 +127,9 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
     airspeed, dt, rho, gravity, wake_panels
         Flight condition and discretisation [m/s, s, kg/m^3, m/s^2, rows] (as the env's).
     duration : float
-        Length of every pulse response [s]; it bounds the slowest dynamics identified.
+        Length of every pulse response [s]; it bounds the slowest dynamics identified
+        (flexible HALE: 24 s keeps the symmetric responses within 0.2 % of the 30 s model's
+        but not the antisymmetric ones, docs/linear/README.md "ROM build time").
     order : int, optional
         Balanced states kept; default the smallest meeting ``rtol``.
     rtol : float
@@ -146,9 +156,13 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
         pulse responses under ``<cache_dir>/linear/pulses/`` (an interrupted build resumes).
     progress : callable(str), optional
         Called with a message when the pulse flights are done.
-    workers : int
+    workers : int, optional
         Processes flying the pulse flights in parallel (for all inputs 10 flights, plus 4 per
-        extra pair of spanwise stations).
+        extra pair of spanwise stations). Default: 2 where ``model`` is a preset name and no
+        ``trim_result`` is given (the workers then build the model and read the trim from
+        the disk cache themselves) and two or more cores are available to this process,
+        else 1 (a model passed to workers arrives read-only and makes numba recompile its
+        kernels in each).
     gust_stations : int
         Spanwise gust stations: 1 (the gust at one lead point on the centreline) or an odd
         number >= 3 (:mod:`gustenv.linear.spanwise`).
@@ -202,7 +216,10 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
         except (OSError, ValueError, KeyError) as err:
             log.warning("ignoring unreadable linear model %s (%s)", path, err)
     start = time.perf_counter()
-    if workers > 1 and isinstance(model, str) and trim_result is None:
+    by_name = isinstance(model, str) and trim_result is None
+    if workers is None:
+        workers = 2 if by_name and len(os.sched_getaffinity(0)) >= 2 else 1
+    if workers > 1 and by_name:
         make_sim = functools.partial(_make_sim, model, (airspeed, rho, gravity, cache_dir),
                                      dt, wake_panels, fsi_tol)
     else:
@@ -217,7 +234,7 @@ def linearise(model="flexible", *, airspeed: float = 10.0, dt: float = 0.025,
     peak = np.abs(Y * scale[None, None, :]).max(axis=(0, 2))
     out_scale = np.where(peak > 0, peak, 1.0)
     full = era(Y, rtol=ERA_RTOL, input_scale=scale, output_scale=out_scale,
-               check_stable=True, dt=dt)
+               check_stable=True, dt=dt, threads=max(1, workers))
     if order is not None and isinstance(order, (int, np.integer)) and \
             order > full.A.shape[0]:
         raise ModelOrderError(order, full.A.shape[0])

@@ -204,3 +204,46 @@ def test_mode_names_follow_the_documented_rule():
     by_freq = sorted(lin.eigen(), key=lambda m: m.frequency)
     assert [m.name for m in by_freq] == ["phugoid", "symmetric wing bending",
                                         "antisymmetric wing torsion"]
+
+
+def test_flight_mode_names_are_unique_and_low_frequency():
+    """The documented naming rule of ``LinearModel.eigen``: of two phugoid-like pairs (both
+    moving only airspeed and forward speed) the one with the larger H2 weight — here ten
+    times the input gain, the same damping — keeps "phugoid", the other is
+    "longitudinal (secondary)"; a third such pair at 3 Hz (above FLIGHT_BAND_HZ = 2 Hz) is
+    "aeroelastic". The weight is exact for a 2 x 2 block: ||R||_F / sqrt(1 - |z|^2) per
+    eigenvalue, twice for the pair."""
+    from gustenv.linear.channels import OUTPUTS
+
+    def rot(r, th):
+        return r * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+
+    A = np.zeros((6, 6))
+    A[:2, :2], A[2:4, 2:4] = rot(0.999, 0.01), rot(0.999, 0.012)
+    A[4:, 4:] = rot(0.99, 2 * np.pi * 3.0 * DT)
+    B = np.ones((6, 1))
+    B[2:4] = 10.0
+    C = np.zeros((len(OUTPUTS), 6))
+    i = {k: j for j, k in enumerate(OUTPUTS)}
+    for col in (0, 2, 4):
+        C[i["airspeed"], col] = C[i["forward_speed"], col] = 1.0
+    A2, B2, C2, names = augment_kinematics(A, B, C, OUTPUTS, DT)
+    lin = LinearModel(A2, B2, C2, np.zeros((len(names), 1)), DT, ("elevator",), names,
+                      {"aero_order": 6, "airspeed": 10.0, "lead_distance": 0.0})
+    by_freq = sorted(lin.eigen(), key=lambda m: m.frequency)
+    assert [m.name for m in by_freq] == ["longitudinal (secondary)", "phugoid", "aeroelastic"]
+    assert by_freq[1].weight == pytest.approx(10.0 * by_freq[0].weight, rel=0.05)
+
+
+@pytest.mark.parametrize("threads", [1, 2])
+def test_stable_order_search_is_the_first_stable_leading_block(threads):
+    """The stable-order search of ``era`` (exact by construction): for a diagonal A0 whose
+    entries 14 and 17 (0-based) lie outside the unit circle, the leading blocks of order
+    > 14 are unstable and 14 is the first stable order of the sequence 20, 19, ..., whatever
+    the number of threads."""
+    from gustenv.linear.realisation import _largest_stable_order
+
+    d = np.full(20, 0.5)
+    d[14], d[17] = 1.1, 1.2
+    assert _largest_stable_order(np.diag(d), 20, 1e-9, threads) == 14
+    assert _largest_stable_order(np.diag(np.full(20, 0.5)), 20, 1e-9, threads) == 20
