@@ -275,6 +275,7 @@ class HALEEnv(gym.Env):
         self.source = TurbulenceSource(turbulence, case, opts, les["path"] if les else None,
                                        turbulence_pool, disk=cache_dir)
         # ---- aircraft and trim
+        self.aircraft = aircraft            # as given: a preset name, Aircraft or model
         self.model = get_model(aircraft)
         self.cache_dir = cache_dir
         self.trim = get_trim(self.model, airspeed=self.airspeed, rho=1.225, gravity=9.81,
@@ -467,10 +468,8 @@ class HALEEnv(gym.Env):
                                  f"les_field['entries']) only: reset(seed=...) with one of "
                                  f"them; got seed {seed!r}")
             offset, self._entry_x = entries[int(seed)]
-            choices = ()
         else:
             choices = self.les["offset_choices"] if self.les else (0.0,)
-        if choices:
             offset = float(choices[int(self.np_random.integers(len(choices)))]) \
                 if len(choices) > 1 else float(choices[0])
         self.wind, self.wind_seed, self.offset_y = wind, wind_seed, offset

@@ -77,7 +77,7 @@ class LinearHALEEnv(HALEEnv):
         # a preset aircraft goes to linearise by name (the same model and trim, so the same
         # cache key): a cold build then flies its pulse flights in linearise's default two
         # processes, which build the model and read the trim themselves
-        preset = args[2] if len(args) > 2 else kwargs.get("aircraft", "flexible")
+        preset = self.aircraft
         by_name = isinstance(preset, str) and get_model(preset) is self.model
         self.linear = linearise(preset if by_name else self.model, airspeed=self.airspeed,
                                 dt=self.dt, wake_panels=self.wake_panels,
